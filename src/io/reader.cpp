@@ -3,7 +3,6 @@
 
 #include <fmt/format.h>
 #include <iconv.h>
-#include <sys/mman.h>
 #include <openssl/evp.h>
 
 #include <algorithm>
@@ -15,6 +14,7 @@
 #include <limits>
 
 #include "trackwave/core/error.hpp"
+#include "trackwave/core/memory.hpp"
 
 namespace trackwave::io {
 
@@ -72,32 +72,36 @@ void SplitFields(std::string_view line, char delim, std::vector<std::string_view
 
 // Clinger's fast path for plain decimals ("-12.345"): with at most 15 significant digits the
 // mantissa is exact in a double and so is 10^k (k <= 22), and one IEEE division rounds
-// correctly, so the result equals std::from_chars'. Anything else goes to from_chars.
-bool ParseSimpleDecimal(std::string_view s, double& out) {
-  const char* p = s.data();
-  const char* end = p + s.size();
+// correctly, so the result equals std::from_chars'. Scans from p and returns where the number
+// ends (the caller checks what follows), or nullptr when the text there is not such a decimal.
+const char* ScanSimpleDecimal(const char* p, const char* end, double& out) {
   bool neg = false;
   if (p != end && (*p == '-' || *p == '+')) neg = *p++ == '-';
   std::uint64_t mantissa = 0;
   int digits = 0, frac = 0;
-  while (p != end && *p >= '0' && *p <= '9') {
+  while (p != end && static_cast<unsigned>(*p - '0') <= 9) {
     mantissa = mantissa * 10 + static_cast<unsigned>(*p++ - '0');
     ++digits;
   }
   if (p != end && *p == '.') {
     ++p;
-    while (p != end && *p >= '0' && *p <= '9') {
+    while (p != end && static_cast<unsigned>(*p - '0') <= 9) {
       mantissa = mantissa * 10 + static_cast<unsigned>(*p++ - '0');
       ++digits;
       ++frac;
     }
   }
-  if (p != end || digits == 0 || digits > 15) return false;
+  if (digits == 0 || digits > 15) return nullptr;
   static constexpr double kPow10[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11,
                                       1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
-  double v = static_cast<double>(mantissa) / kPow10[frac];
+  const double v = static_cast<double>(mantissa) / kPow10[frac];
   out = neg ? -v : v;
-  return true;
+  return p;
+}
+
+bool ParseSimpleDecimal(std::string_view s, double& out) {
+  const char* end = s.data() + s.size();
+  return ScanSimpleDecimal(s.data(), end, out) == end;
 }
 
 bool ParseDouble(std::string_view s, double& out) {
@@ -123,27 +127,6 @@ struct ResolvedColumn {
   std::size_t index;  // 0-based
   std::string label;  // for messages
 };
-
-// Asks the kernel to back a large buffer with transparent huge pages: filling 100 km of
-// columns otherwise costs ~50 000 page faults, more than the parsing itself (measured in
-// docs/performance.md). Advisory only; failure changes nothing.
-void AdviseHugePages(void* data, std::size_t bytes) {
-#ifdef MADV_HUGEPAGE
-  constexpr std::uintptr_t kPage = 4096;
-  auto begin = (reinterpret_cast<std::uintptr_t>(data) + kPage - 1) & ~(kPage - 1);
-  auto end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(kPage - 1);
-  if (end > begin + (2u << 20)) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-#else
-  (void)data;
-  (void)bytes;
-#endif
-}
-
-template <typename T>
-void ReserveLarge(std::vector<T>& v, std::size_t n) {
-  v.reserve(n);
-  AdviseHugePages(v.data(), n * sizeof(T));
-}
 
 class TableParser {
  public:
@@ -298,9 +281,10 @@ class TableParser {
     }
     for (const auto& m : mapped_) {
       columns_.push_back(&t.values[m.channel]);
-      ReserveLarge(*columns_.back(), expected_rows_);
+      ReservePrefaulted(*columns_.back(), expected_rows_);
     }
-    ReserveLarge(t.chainage_m, expected_rows_);
+    ReservePrefaulted(t.chainage_m, expected_rows_);
+    PlanFastRows();
   }
 
   [[noreturn]] void BadChainage(long long line_no, const ResolvedColumn& col, std::string_view v,
@@ -315,7 +299,62 @@ class TableParser {
     return false;
   }
 
+  // What field i of a row feeds, for the fast path: a channel slot, the chainage, or nothing.
+  static constexpr int kFieldSkipped = -1, kFieldChainage = -2;
+
+  void PlanFastRows() {
+    field_slot_.assign(max_index_ + 1, kFieldSkipped);
+    fast_rows_ = p_.chainage_format == ChainageFormat::kMetres || p_.chainage_format == ChainageFormat::kKilometres;
+    field_slot_[chainage_.index] = kFieldChainage;
+    for (std::size_t k = 0; k < mapped_.size(); ++k) {
+      if (field_slot_[mapped_[k].column.index] != kFieldSkipped) fast_rows_ = false;  // one column read twice
+      field_slot_[mapped_[k].column.index] = static_cast<int>(k);
+    }
+    row_values_.resize(mapped_.size());
+  }
+
+  // The common row, read in one pass: every field it needs is a plain decimal with nothing
+  // around it. Returns false, having stored nothing, for anything else (spaces, quotes, missing
+  // or non-numeric values, exponents, short rows); ReadRow then reads the row the general way,
+  // so both paths give the same table.
+  bool ReadRowFast(std::string_view line, long long line_no, RawTable& t) {
+    const char* p = line.data();
+    const char* const end = p + line.size();
+    const char delim = p_.delimiter;
+    double chainage = 0;
+    for (std::size_t i = 0; i <= max_index_; ++i) {
+      const int slot = field_slot_[i];
+      const char* q;
+      if (slot == kFieldSkipped) {
+        q = static_cast<const char*>(std::memchr(p, delim, static_cast<std::size_t>(end - p)));
+        if (!q) q = end;
+      } else {
+        double v;
+        q = ScanSimpleDecimal(p, end, v);
+        if (!q || (q != end && *q != delim)) return false;
+        if (slot == kFieldChainage) chainage = v;
+        else row_values_[static_cast<std::size_t>(slot)] = v;
+      }
+      if (q == end) {
+        if (i < max_index_) return false;
+      } else {
+        p = q + 1;
+      }
+    }
+    if (p_.chainage_format == ChainageFormat::kKilometres) chainage *= 1000.0;
+    PushChainage(chainage, line_no, t);
+    for (std::size_t k = 0; k < mapped_.size(); ++k) columns_[k]->push_back(row_values_[k] * mapped_[k].to_si);
+    return true;
+  }
+
+  void PushChainage(double c, long long line_no, RawTable& t) {
+    t.chainage_m.push_back(c);
+    if (t.line_marks.empty() || t.line_marks.back().second + static_cast<long long>(t.chainage_m.size() - 1 - t.line_marks.back().first) != line_no)
+      t.line_marks.emplace_back(t.chainage_m.size() - 1, line_no);
+  }
+
   void ReadRow(std::string_view line, long long line_no, RawTable& t, std::vector<std::string_view>& f) {
+    if (fast_rows_ && ReadRowFast(line, line_no, t)) return;
     SplitFields(line, p_.delimiter, f, max_index_ + 1);
     if (f.size() <= max_index_) {
       throw InputError(fmt::format("{}: line {}: {} fields: expected at least {} (the header's columns)",
@@ -343,9 +382,7 @@ class TableParser {
         break;
       }
     }
-    t.chainage_m.push_back(c);
-    if (t.line_marks.empty() || t.line_marks.back().second + static_cast<long long>(t.chainage_m.size() - 1 - t.line_marks.back().first) != line_no)
-      t.line_marks.emplace_back(t.chainage_m.size() - 1, line_no);
+    PushChainage(c, line_no, t);
     for (std::size_t k = 0; k < mapped_.size(); ++k) {
       const auto& m = mapped_[k];
       std::string_view v = Unquote(f[m.column.index]);
@@ -376,6 +413,9 @@ class TableParser {
   long long line_no_ = 0;
   bool have_header_ = false;
   std::vector<std::string_view> fields_;
+  std::vector<int> field_slot_;
+  std::vector<double> row_values_;
+  bool fast_rows_ = false;
 };
 
 // Linear interpolation of channel values onto a uniform grid; NaN wherever a neighbour is NaN.
@@ -458,25 +498,35 @@ TrackRecord BuildRecord(RawTable t, const RepairOptions& options) {
   auto line_of = [&](std::size_t i) { return t.LineOf(reversed ? n - 1 - i : i); };
 
   // Drop repeated chainage and backward steps (odometer slips), keeping the first sample.
+  // `keep` lists the rows kept; it stays empty while every row is kept (the common case, which
+  // then needs no index table).
   std::vector<std::size_t> keep;
-  keep.reserve(n);
+  std::size_t kept = 0;
   long long repeated = 0, backward = 0;
   long long first_repeat_line = 0, first_back_line = 0;
   const double eps = 1e-6;
   for (std::size_t i = 0; i < n; ++i) {
-    if (!keep.empty()) {
-      double step = t.chainage_m[i] - t.chainage_m[keep.back()];
-      if (std::abs(step) <= eps) {
-        if (repeated++ == 0) first_repeat_line = line_of(i);
-        continue;
-      }
-      if (step < 0) {
-        if (backward++ == 0) first_back_line = line_of(i);
+    if (kept > 0) {
+      const std::size_t prev = keep.empty() ? kept - 1 : keep.back();
+      const double step = t.chainage_m[i] - t.chainage_m[prev];
+      if (std::abs(step) <= eps || step < 0) {
+        if (std::abs(step) <= eps) {
+          if (repeated++ == 0) first_repeat_line = line_of(i);
+        } else if (backward++ == 0) {
+          first_back_line = line_of(i);
+        }
+        if (keep.empty()) {  // the first row dropped: from now on, list the rows kept
+          keep.reserve(n);
+          for (std::size_t r = 0; r < kept; ++r) keep.push_back(r);
+        }
         continue;
       }
     }
-    keep.push_back(i);
+    if (!keep.empty()) keep.push_back(i);
+    ++kept;
   }
+  auto row = [&](std::size_t q) { return keep.empty() ? q : keep[q]; };
+  auto chainage = [&](std::size_t q) { return t.chainage_m[row(q)]; };
   if (repeated)
     rec.repairs.push_back({"repeated_chainage", repeated,
                            fmt::format("rows with a repeated chainage dropped (first at line {})", first_repeat_line)});
@@ -490,32 +540,29 @@ TrackRecord BuildRecord(RawTable t, const RepairOptions& options) {
   for (const auto& [c, k] : t.missing)
     if (k) rec.repairs.push_back({"masked_missing", k, fmt::format("{}: missing values masked", Info(c).name)});
 
-  // Split at gaps; resample each piece to the uniform grid.
+  // Split at gaps; resample each piece [start, k) of kept rows to the uniform grid.
   const double dx = options.spacing_m;
   std::size_t start = 0;
   long long resampled_rows = 0;
   double min_step = std::numeric_limits<double>::infinity(), max_step = 0;
-  for (std::size_t k = 1; k <= keep.size(); ++k) {
-    bool end = k == keep.size();
-    if (!end) {
-      double step = t.chainage_m[keep[k]] - t.chainage_m[keep[k - 1]];
+  for (std::size_t k = 1; k <= kept; ++k) {
+    if (k < kept) {
+      const double step = chainage(k) - chainage(k - 1);
       if (step <= options.max_gap_m) continue;
       rec.repairs.push_back({"gap_split", 1,
                              fmt::format("gap of {:.2f} m from {:.2f} m to {:.2f} m (limit {} m): record split, "
-                                         "not interpolated", step, t.chainage_m[keep[k - 1]],
-                                         t.chainage_m[keep[k]], options.max_gap_m)});
+                                         "not interpolated", step, chainage(k - 1), chainage(k), options.max_gap_m)});
     }
-    std::vector<double> x;
-    for (std::size_t q = start; q < k; ++q) x.push_back(t.chainage_m[keep[q]]);
+    const std::size_t q0 = start, count = k - start;
     start = k;
-    if (x.size() < 2) {
-      rec.repairs.push_back({"short_segment_dropped", static_cast<long long>(x.size()),
-                             fmt::format("isolated sample at {:.2f} m between gaps dropped", x.front())});
+    if (count < 2) {
+      rec.repairs.push_back({"short_segment_dropped", static_cast<long long>(count),
+                             fmt::format("isolated sample at {:.2f} m between gaps dropped", chainage(q0))});
       continue;
     }
     bool uniform = true;
-    for (std::size_t q = 1; q < x.size(); ++q) {
-      double step = x[q] - x[q - 1];
+    for (std::size_t q = q0 + 1; q < k; ++q) {
+      const double step = chainage(q) - chainage(q - 1);
       min_step = std::min(min_step, step);
       max_step = std::max(max_step, step);
       if (std::abs(step - dx) > 1e-3 * dx) uniform = false;
@@ -523,33 +570,33 @@ TrackRecord BuildRecord(RawTable t, const RepairOptions& options) {
     Segment seg;
     seg.spacing_m = dx;
     if (uniform) {
-      seg.start_chainage_m = x.front();
-      const std::size_t q0 = start - x.size();
-      const bool contiguous = keep[start - 1] - keep[q0] == x.size() - 1;
+      seg.start_chainage_m = chainage(q0);
+      const bool contiguous = row(k - 1) - row(q0) == count - 1;
       for (auto& [c, v] : t.values) {
         auto& out = seg.channels[c];
-        if (contiguous && x.size() == v.size()) {
+        if (contiguous && count == v.size()) {
           out = std::move(v);  // the common case, one clean segment: no copy
         } else if (contiguous) {
-          out.assign(v.begin() + static_cast<std::ptrdiff_t>(keep[q0]), v.begin() + static_cast<std::ptrdiff_t>(keep[q0] + x.size()));
+          out.assign(v.begin() + static_cast<std::ptrdiff_t>(row(q0)), v.begin() + static_cast<std::ptrdiff_t>(row(q0) + count));
         } else {
-          out.reserve(x.size());
-          for (std::size_t q = q0; q < start; ++q) out.push_back(v[keep[q]]);
+          out.reserve(count);
+          for (std::size_t q = q0; q < k; ++q) out.push_back(v[row(q)]);
         }
       }
     } else {
-      double x0 = std::ceil(x.front() / dx - 1e-9) * dx;
-      double x1 = std::floor(x.back() / dx + 1e-9) * dx;
+      double x0 = std::ceil(chainage(q0) / dx - 1e-9) * dx;
+      double x1 = std::floor(chainage(k - 1) / dx + 1e-9) * dx;
       if (x1 < x0 + dx) continue;
       auto m = static_cast<std::size_t>(std::llround((x1 - x0) / dx)) + 1;
       seg.start_chainage_m = x0;
+      std::vector<double> x(count);
+      for (std::size_t q = q0; q < k; ++q) x[q - q0] = chainage(q);
       for (auto& [c, v] : t.values) {
-        std::vector<double> y;
-        y.reserve(x.size());
-        for (std::size_t q = start - x.size(); q < start; ++q) y.push_back(v[keep[q]]);
+        std::vector<double> y(count);
+        for (std::size_t q = q0; q < k; ++q) y[q - q0] = v[row(q)];
         seg.channels[c] = ResampleLinear(x, y, x0, dx, m);
       }
-      resampled_rows += static_cast<long long>(x.size());
+      resampled_rows += static_cast<long long>(count);
     }
     rec.segments.push_back(std::move(seg));
   }
@@ -594,40 +641,43 @@ RawTable ParseFile(const std::string& path, const ReaderProfile& profile) {
   std::ifstream in = OpenForReading(path, size);
   TableParser parser(profile, path);
   RawTable t;
+  // One buffer for the whole file: the unfinished last line of a chunk is moved to its front
+  // and the next chunk is read after it (no allocation per chunk).
   std::string buffer, decoded;
-  std::string carry;
+  std::size_t carried = 0;
   bool begun = false;
   while (true) {
-    buffer.resize(kChunkBytes);
-    in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
-    buffer.resize(static_cast<std::size_t>(in.gcount()));
+    buffer.resize(carried + kChunkBytes);
+    in.read(buffer.data() + carried, static_cast<std::streamsize>(kChunkBytes));
+    const auto got = static_cast<std::size_t>(in.gcount());
     if (in.bad()) throw InputError(fmt::format("{}: read failed: {}", path, std::strerror(errno)));
-    const bool last = buffer.empty() || in.eof();
-    std::string block = carry + buffer;
-    carry.clear();
+    const bool last = got == 0 || in.eof();
+    std::size_t filled = carried + got;
+    std::size_t usable = filled;
     if (!last) {
-      const auto nl = block.rfind('\n');
-      if (nl == std::string::npos) {
-        carry = std::move(block);
+      const void* nl = memrchr(buffer.data() + carried, '\n', got);
+      if (!nl) {  // no line end in this chunk: keep reading
+        carried = filled;
         continue;
       }
-      carry.assign(block, nl + 1, std::string::npos);
-      block.resize(nl + 1);
+      usable = static_cast<std::size_t>(static_cast<const char*>(nl) - buffer.data()) + 1;
     }
-    std::string_view text = block;
+    std::string_view text(buffer.data(), usable);
     if (profile.encoding != "utf-8") {
-      decoded = DecodeToUtf8(block, profile.encoding, path);  // line ends are ASCII in GBK too
+      decoded = DecodeToUtf8(std::string(text), profile.encoding, path);  // line ends are ASCII in GBK too
       text = decoded;
     }
     if (!begun) {
       // Rows expected from the newline density of the first chunk (2 % margin).
       const auto lines = static_cast<double>(std::count(text.begin(), text.end(), '\n')) + 1;
-      const double per_byte = block.empty() ? 0 : lines / static_cast<double>(block.size());
+      const double per_byte = usable == 0 ? 0 : lines / static_cast<double>(usable);
       parser.Begin(t, static_cast<std::size_t>(per_byte * static_cast<double>(size) * 1.02) + 16);
       begun = true;
     }
     parser.Lines(text, t);
     if (last) break;
+    carried = filled - usable;
+    std::memmove(buffer.data(), buffer.data() + usable, carried);
   }
   parser.End(t);
   return t;

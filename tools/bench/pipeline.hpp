@@ -32,7 +32,8 @@ inline std::size_t RunPipelineOnFile(const std::string& path, const trackwave::i
   return Analyse(io::BuildRecord(io::ParseFile(path, profile), profile.repair), table);
 }
 
-inline std::size_t Analyse(const trackwave::TrackRecord& rec, const trackwave::scoring::ThresholdTable& table) {
+/// Welch PSD of the four geometry channels.
+inline std::size_t Welch(const trackwave::TrackRecord& rec) {
   using namespace trackwave;
   std::size_t work = 0;
   for (Channel c : {Channel::kLlLeft, Channel::kLlRight, Channel::kAlLeft, Channel::kAlRight}) {
@@ -40,9 +41,19 @@ inline std::size_t Analyse(const trackwave::TrackRecord& rec, const trackwave::s
     for (const auto& s : rec.segments) pieces.push_back({s.channels.at(c).data(), s.size()});
     work += dsp::WelchPsd(pieces, 0.25, {1600, 800}).windows_used;
   }
+  return work;
+}
+
+/// D1/D2/D3 and sensitive-band filtering with 200 m section statistics.
+inline std::size_t Sections(const trackwave::TrackRecord& rec, const trackwave::scoring::ThresholdTable& table) {
+  using namespace trackwave;
   scoring::SpeedSource speeds;
   const auto result = scoring::AnalyzeRecord(rec, table, {}, speeds, scoring::AnalysisOptions{});
-  return work + result.stats.size();
+  return result.stats.size();
+}
+
+inline std::size_t Analyse(const trackwave::TrackRecord& rec, const trackwave::scoring::ThresholdTable& table) {
+  return Welch(rec) + Sections(rec, table);
 }
 
 }  // namespace bench
