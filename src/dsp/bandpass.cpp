@@ -69,15 +69,144 @@ std::vector<double> BandpassZeroPhase(const std::vector<double>& x, double spaci
 }
 
 std::vector<std::vector<double>> BandpassZeroPhaseMany(const std::vector<double>& x, double spacing_m,
-                                                       const std::vector<Band>& bands, int order) {
-  std::vector<std::vector<double>> outs(bands.size());
-  BandpassZeroPhaseEach(x, spacing_m, bands, order,
-                        [&](std::size_t i, const double* y) { outs[i].assign(y, y + x.size()); });
+                                                       const std::vector<Band>& bands, int order,
+                                                       std::size_t max_fft_size) {
+  std::vector<std::vector<double>> outs(bands.size(), std::vector<double>(x.size()));
+  BandpassZeroPhaseEach(
+      x, spacing_m, bands, order,
+      [&](std::size_t bi, std::size_t first, const double* y, std::size_t count) {
+        std::copy(y, y + count, outs[bi].begin() + static_cast<std::ptrdiff_t>(first));
+      },
+      max_fft_size);
   return outs;
 }
 
+namespace {
+
+// The record as the filter sees it, one period of m samples: [reflection | record |
+// reflection | ramp], the record with its mean removed and masked samples bridged linearly.
+// The even reflections cover `pad` samples at each end; the ramp joins the two reflected ends
+// so that the circular convolution never joins the record's real ends. Values are produced on
+// demand, so a block needs no copy of the whole record.
+class ExtendedRecord {
+ public:
+  ExtendedRecord(const std::vector<double>& x, std::size_t pad, std::size_t period)
+      : x_(x), n_(x.size()), pad_(pad), m_(period) {
+    std::size_t first = n_, last = 0, valid = 0;
+    double sum = 0;
+    for (std::size_t i = 0; i < n_; ++i) {
+      if (!std::isnan(x[i])) {
+        first = std::min(first, i);
+        last = i;
+        sum += x[i];
+        ++valid;
+      }
+    }
+    mean_ = sum / static_cast<double>(valid);
+    // Masked runs, each with the values it is bridged between (leading and trailing runs are
+    // held at the nearest valid sample).
+    if (first > 0) runs_.push_back({0, first, x[first] - mean_, x[first] - mean_});
+    for (std::size_t i = first; i <= last;) {
+      if (!std::isnan(x[i])) {
+        ++i;
+        continue;
+      }
+      std::size_t j = i;
+      while (std::isnan(x[j])) ++j;
+      runs_.push_back({i, j, x[i - 1] - mean_, x[j] - mean_});
+      i = j;
+    }
+    if (last + 1 < n_) runs_.push_back({last + 1, n_, x[last] - mean_, x[last] - mean_});
+    ramp_from_ = Record(n_ - 1 - pad_);  // the last sample of the right reflection
+    ramp_to_ = Record(pad_);             // the first sample of the left reflection
+  }
+
+  /// out[i] = e[(start + i) mod m], i < count; start may be negative.
+  void Fill(long long start, std::size_t count, double* out) const {
+    const auto m = static_cast<long long>(m_);
+    auto p = static_cast<std::size_t>(((start % m) + m) % m);
+    const std::size_t body_end = pad_ + n_, reflected_end = n_ + 2 * pad_;
+    while (count > 0) {
+      if (p >= pad_ && p < body_end) {  // the record itself, in one run
+        const std::size_t take = std::min(count, body_end - p);
+        CopyRecord(p - pad_, take, out);
+        out += take;
+        count -= take;
+        p += take;
+      } else {
+        if (p < pad_) *out = Record(pad_ - p);
+        else if (p < reflected_end) *out = Record(n_ - 2 - (p - body_end));
+        else {
+          const std::size_t fill = m_ - reflected_end;
+          *out = ramp_from_ + (ramp_to_ - ramp_from_) * static_cast<double>(p - reflected_end + 1) /
+                                 static_cast<double>(fill + 1);
+        }
+        ++out;
+        --count;
+        ++p;
+      }
+      if (p == m_) p = 0;
+    }
+  }
+
+ private:
+  struct Run {
+    std::size_t begin, end;  // masked samples [begin, end)
+    double before, after;    // the values bridged between
+    double At(std::size_t k) const {
+      return before + (after - before) * static_cast<double>(k - begin + 1) / static_cast<double>(end - begin + 1);
+    }
+  };
+
+  const Run* RunAt(std::size_t j) const {
+    auto it = std::upper_bound(runs_.begin(), runs_.end(), j, [](std::size_t v, const Run& r) { return v < r.end; });
+    return it != runs_.end() && it->begin <= j ? &*it : nullptr;
+  }
+  double Record(std::size_t j) const {
+    if (!std::isnan(x_[j])) return x_[j] - mean_;
+    return RunAt(j)->At(j);
+  }
+  void CopyRecord(std::size_t j0, std::size_t count, double* out) const {
+    const double* x = x_.data() + j0;
+    for (std::size_t k = 0; k < count; ++k) out[k] = x[k] - mean_;
+    auto it = std::upper_bound(runs_.begin(), runs_.end(), j0, [](std::size_t v, const Run& r) { return v < r.end; });
+    for (; it != runs_.end() && it->begin < j0 + count; ++it)
+      for (std::size_t j = std::max(it->begin, j0); j < std::min(it->end, j0 + count); ++j) out[j - j0] = it->At(j);
+  }
+
+  const std::vector<double>& x_;
+  std::size_t n_, pad_, m_;
+  double mean_ = 0;
+  std::vector<Run> runs_;
+  double ramp_from_ = 0, ramp_to_ = 0;
+};
+
+// G(k df) / scale for the bins of one transform. Written as 1 / sqrt((1 + a/u)(1 + u)) with
+// u = (f/f_hi)^(2n), a = (f_lo/f_hi)^(2n): no pow, one division and one square root per bin,
+// a loop the compiler vectorises; IEEE infinities give the right limits (G -> 0) when u
+// underflows or overflows.
+void BandGains(const Band& band, int order, double df, double scale, std::size_t bins, double* gain) {
+  const double f_hi = 1.0 / band.min_wavelength_m;
+  const double a = EvenPower(band.min_wavelength_m / band.max_wavelength_m, order);
+  const double step = df / f_hi;
+  gain[0] = 0.0;  // the mean is removed: zero at DC
+  for (std::size_t k = 1; k < bins; ++k) {
+    const double u = EvenPower(static_cast<double>(k) * step, order);
+    gain[k] = scale / std::sqrt((1.0 + a / u) * (1.0 + u));
+  }
+}
+
+std::size_t NextPowerOfTwo(std::size_t n) {
+  std::size_t p = 1;
+  while (p < n) p <<= 1;
+  return p;
+}
+
+}  // namespace
+
 void BandpassZeroPhaseEach(const std::vector<double>& x, double spacing_m, const std::vector<Band>& bands, int order,
-                           const std::function<void(std::size_t, const double*)>& consume) {
+                           const std::function<void(std::size_t, std::size_t, const double*, std::size_t)>& consume,
+                           std::size_t max_fft_size) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   if (!(spacing_m > 0)) throw ConfigError(fmt::format("band-pass: spacing {} m (expected > 0)", spacing_m));
   if (order < 1 || order > 16) throw ConfigError(fmt::format("band-pass: order {} (expected 1 to 16)", order));
@@ -90,68 +219,62 @@ void BandpassZeroPhaseEach(const std::vector<double>& x, double spacing_m, const
     longest = std::max(longest, band.max_wavelength_m);
   }
   const std::size_t n = x.size();
-  if (bands.empty()) return;
-  std::size_t first_valid = n, last_valid = 0, valid = 0;
-  double sum = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!std::isnan(x[i])) {
-      first_valid = std::min(first_valid, i);
-      last_valid = i;
-      sum += x[i];
-      ++valid;
-    }
-  }
+  if (bands.empty() || n == 0) return;
+  const auto valid = static_cast<std::size_t>(std::count_if(x.begin(), x.end(), [](double v) { return !std::isnan(v); }));
   if (n < 2 || valid < 2) {
     const std::vector<double> masked(n, nan);
-    for (std::size_t bi = 0; bi < bands.size(); ++bi) consume(bi, masked.data());
+    for (std::size_t bi = 0; bi < bands.size(); ++bi) consume(bi, 0, masked.data(), n);
     return;
   }
-  const double mean = sum / static_cast<double>(valid);
 
-  // Layout of the FFT buffer: [reflection | record | reflection | ramp]. The even reflection
-  // covers two maximum wavelengths at each end (at most the record itself).
+  // The period of the extended record: two maximum wavelengths of reflection at each end (at
+  // most the record itself), then up to the next fast FFT size.
   const auto pad = std::min<std::size_t>(n - 1, static_cast<std::size_t>(std::ceil(2.0 * longest / spacing_m)));
   const std::size_t m = FastFftSize(n + 2 * pad);
-  RealFft fft(m);
-  double* buf = fft.real();
-  double* rec = buf + pad;
-  // The record, mean removed, masked samples bridged linearly (for the filter only).
-  for (std::size_t i = 0; i < n; ++i) rec[i] = x[i] - mean;
-  for (std::size_t i = 0; i < first_valid; ++i) rec[i] = rec[first_valid];
-  for (std::size_t i = last_valid + 1; i < n; ++i) rec[i] = rec[last_valid];
-  for (std::size_t i = first_valid; i <= last_valid;) {
-    if (!std::isnan(rec[i])) {
-      ++i;
-      continue;
-    }
-    std::size_t j = i;
-    while (std::isnan(rec[j])) ++j;
-    const double a = rec[i - 1], b = rec[j];
-    for (std::size_t k = i; k < j; ++k)
-      rec[k] = a + (b - a) * static_cast<double>(k - i + 1) / static_cast<double>(j - i + 1);
-    i = j;
-  }
-  for (std::size_t i = 0; i < pad; ++i) buf[i] = rec[pad - i];
-  for (std::size_t i = 0; i < pad; ++i) rec[n + i] = rec[n - 2 - i];
-  const std::size_t fill = m - n - 2 * pad;
-  const double a = buf[n + 2 * pad - 1], b = buf[0];
-  for (std::size_t i = 0; i < fill; ++i)
-    buf[n + 2 * pad + i] = a + (b - a) * static_cast<double>(i + 1) / static_cast<double>(fill + 1);
+  const ExtendedRecord extended(x, pad, m);
 
-  fft.Forward();
-  const std::size_t bins = m / 2 + 1;
-  std::vector<std::complex<double>> spectrum;
-  if (bands.size() > 1) spectrum.assign(fft.spectrum(), fft.spectrum() + bins);
-  const double df = 1.0 / (static_cast<double>(m) * spacing_m);
-  for (std::size_t bi = 0; bi < bands.size(); ++bi) {
-    auto* spec = fft.spectrum();
-    const auto* source = bands.size() > 1 ? spectrum.data() : spec;
-    for (std::size_t k = 0; k < bins; ++k)
-      spec[k] = source[k] * (BandpassGain(static_cast<double>(k) * df, bands[bi], order) / static_cast<double>(m));
-    fft.Inverse();
-    for (std::size_t i = 0; i < n; ++i)
-      if (std::isnan(x[i])) rec[i] = nan;
-    consume(bi, rec);
+  // One transform of the whole period, or overlap-save blocks. The impulse response of the
+  // gain decays as exp(-2 pi sin(pi / 2n) |s| / lambda_max) (the branch points of G nearest
+  // the real axis), so 30 decay lengths of overlap at each side leave a tail below e^-30. A
+  // second, slower tail falls as 1/j^2 from the corner of the sampled gain at the Nyquist
+  // frequency (G is not zero there); at least 8192 samples of overlap keep it near 1e-11 of the
+  // output for bands whose shortest wavelength is 12 samples or more (D1 at 0.25 m).
+  const double decay_m = longest / (2.0 * std::acos(-1.0) * std::sin(std::acos(-1.0) / (2.0 * order)));
+  const auto overlap = std::max<std::size_t>(8192, static_cast<std::size_t>(std::ceil(30.0 * decay_m / spacing_m)));
+  std::size_t fft_n = m, first_out = pad, step = n;
+  if (max_fft_size > 0 && m > max_fft_size) {
+    const std::size_t block = std::max(max_fft_size, NextPowerOfTwo(4 * overlap));
+    if (block < m) {
+      fft_n = block;
+      first_out = overlap;
+      step = block - 2 * overlap;
+    }
+  }
+
+  RealFft fft(fft_n);
+  const std::size_t bins = fft_n / 2 + 1;
+  const double df = 1.0 / (static_cast<double>(fft_n) * spacing_m);
+  std::vector<double> gains(bins * bands.size());
+  for (std::size_t bi = 0; bi < bands.size(); ++bi)
+    BandGains(bands[bi], order, df, 1.0 / static_cast<double>(fft_n), bins, gains.data() + bi * bins);
+  std::vector<std::complex<double>> spectrum(bins);
+
+  for (std::size_t o = 0; o < n; o += step) {
+    const std::size_t count = std::min(step, n - o);
+    // Block input: the extended record from `first_out` samples before output sample o.
+    extended.Fill(static_cast<long long>(pad + o) - static_cast<long long>(first_out), fft_n, fft.real());
+    fft.Forward();
+    std::copy(fft.spectrum(), fft.spectrum() + bins, spectrum.begin());
+    for (std::size_t bi = 0; bi < bands.size(); ++bi) {
+      const double* g = gains.data() + bi * bins;
+      std::complex<double>* spec = fft.spectrum();
+      for (std::size_t k = 0; k < bins; ++k) spec[k] = spectrum[k] * g[k];
+      fft.Inverse();
+      double* y = fft.real() + first_out;
+      for (std::size_t i = 0; i < count; ++i)
+        if (std::isnan(x[o + i])) y[i] = nan;
+      consume(bi, o, y, count);
+    }
   }
 }
 

@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <atomic>
@@ -34,12 +35,13 @@ struct Accumulator {
       peak_at = chainage;
     }
   }
-  // Samples y[i0, i1) of a segment; the same result as Add() on each, in a tighter loop.
-  void AddRange(const double* y, std::size_t i0, std::size_t i1, const Segment& seg) {
+  // Samples [i0, i1) of a segment, held in y from sample `first` on; the same result as Add()
+  // on each, in a tighter loop.
+  void AddRange(const double* y, std::size_t first, std::size_t i0, std::size_t i1, const Segment& seg) {
     double s = 0, s2 = 0, best = -1;
     std::size_t c = 0, best_i = i0;
     for (std::size_t i = i0; i < i1; ++i) {
-      const double v = y[i];
+      const double v = y[i - first];
       if (std::isnan(v)) continue;
       s += v;
       s2 += v * v;
@@ -54,7 +56,7 @@ struct Accumulator {
     sum2 += s2;
     count += c;
     if (best > std::abs(peak) || std::isnan(peak_at)) {
-      peak = y[best_i];
+      peak = y[best_i - first];
       peak_at = seg.ChainageAt(best_i);
     }
   }
@@ -186,14 +188,23 @@ AnalysisResult AnalyzeRecord(const TrackRecord& record, const ThresholdTable& th
         const std::size_t k = section_of(seg.ChainageAt(i));
         if (ranges.empty() || ranges.back().first != k) ranges.emplace_back(k, i);
       }
-      dsp::BandpassZeroPhaseEach(seg.channels.at(ch), seg.spacing_m, filter_bands, 4,
-                                 [&](std::size_t bi, const double* y) {
-                                   for (std::size_t r = 0; r < ranges.size(); ++r) {
-                                     const std::size_t i0 = ranges[r].second;
-                                     const std::size_t i1 = r + 1 < ranges.size() ? ranges[r + 1].second : n;
-                                     acc[bi][ranges[r].first].AddRange(y, i0, i1, seg);
-                                   }
-                                 });
+      // Each filtered piece [first, first + count) is cut by the section ranges it overlaps.
+      dsp::BandpassZeroPhaseEach(
+          seg.channels.at(ch), seg.spacing_m, filter_bands, 4,
+          [&](std::size_t bi, std::size_t first, const double* y, std::size_t count) {
+            const std::size_t end = first + count;
+            auto r = static_cast<std::size_t>(
+                std::upper_bound(ranges.begin(), ranges.end(), first,
+                                 [](std::size_t i, const std::pair<std::size_t, std::size_t>& range) {
+                                   return i < range.second;
+                                 }) -
+                ranges.begin() - 1);
+            for (; r < ranges.size() && ranges[r].second < end; ++r) {
+              const std::size_t i0 = std::max(ranges[r].second, first);
+              const std::size_t i1 = std::min(r + 1 < ranges.size() ? ranges[r + 1].second : n, end);
+              acc[bi][ranges[r].first].AddRange(y, first, i0, i1, seg);
+            }
+          });
     }
     const auto expected_samples = static_cast<std::size_t>(std::llround(L / record.segments.front().spacing_m));
 

@@ -6,6 +6,8 @@
 #include "trackwave/core/error.hpp"
 #include "trackwave/core/units.hpp"
 #include "trackwave/dsp/bandpass.hpp"
+#include "trackwave/dsp/generator.hpp"
+#include "trackwave/dsp/spectra.hpp"
 
 namespace trackwave::dsp {
 namespace {
@@ -69,6 +71,44 @@ TEST(Bandpass, ZeroPhaseKeepsPeakInPlaceAndMasks) {
   EXPECT_EQ(imax, 4000u);
   EXPECT_TRUE(std::isnan(y[100]));
   EXPECT_FALSE(std::isnan(y[101]));
+}
+
+// Long records are filtered in overlap-save blocks. The blocks truncate the impulse response
+// where its exponential part is below e^-30 (9e-14) and its 1/j^2 part (from the gain's corner
+// at the Nyquist frequency) is about 1e-11, and they sample the gain on their own bins; so they
+// must give the one-transform result to 2e-11 of the output's largest value (measured: D1 1.2e-11
+// in the smallest blocks, 3.8e-12 in the default ones, the long-wave bands 1e-15), far below
+// anything a millimetre-scale report shows. Bands reaching closer to the Nyquist wavelength
+// have a larger corner: CN42 (1.5 m at 0.25 m spacing, measured 6.5e-11) is held to 1e-9.
+TEST(Bandpass, BlocksMatchOneTransform) {
+  const double dx = 0.25;
+  const auto& model = FindSpectrumModel("cn-ballastless-level");
+  auto x = GenerateIrregularity([&](double f) { return model.Density(f); }, 100003, dx, 1.0 / 250.0, 1.0 / 2.0, 7);
+  for (std::size_t i = 40000; i < 40100; ++i) x[i] = std::nan("");  // a masked stretch across a block edge
+  x[65536] = std::nan("");
+  x[0] = std::nan("");
+  const std::vector<Band> bands = {*StandardBand("D1", Channel::kLlLeft), *StandardBand("D2", Channel::kLlLeft),
+                                   *StandardBand("D3", Channel::kLlLeft), ParseBand("55:220", Channel::kLlLeft)};
+  const auto whole = BandpassZeroPhaseMany(x, dx, bands, 4, 0);
+  // Default blocks (65536 points, two of them here) and small ones (many blocks, D1 alone).
+  const auto blocks = BandpassZeroPhaseMany(x, dx, bands, 4);
+  const auto small = BandpassZeroPhaseMany(x, dx, {bands[0]}, 4, 4096);
+  auto compare = [&](const std::vector<double>& a, const std::vector<double>& b, const std::string& what,
+                     double tolerance) {
+    double scale = 0, worst = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ASSERT_EQ(std::isnan(a[i]), std::isnan(b[i])) << what << " at " << i;
+      if (std::isnan(a[i])) continue;
+      scale = std::max(scale, std::abs(a[i]));
+      worst = std::max(worst, std::abs(a[i] - b[i]));
+    }
+    EXPECT_LT(worst, tolerance * scale) << what << ": worst difference " << worst << " of " << scale;
+  };
+  for (std::size_t b = 0; b < bands.size(); ++b) compare(whole[b], blocks[b], bands[b].Label(), 2e-11);
+  // The reflection padding follows the longest band of a call, so D1 alone has its own reference.
+  compare(BandpassZeroPhaseMany(x, dx, {bands[0]}, 4, 0)[0], small[0], "D1 in small blocks", 2e-11);
+  const Band cn42 = *StandardBand("CN42", Channel::kLlLeft);
+  compare(BandpassZeroPhaseMany(x, dx, {cn42}, 4, 0)[0], BandpassZeroPhaseMany(x, dx, {cn42}, 4)[0], "CN42", 1e-9);
 }
 
 TEST(Bandpass, RejectsBandBelowNyquist) {

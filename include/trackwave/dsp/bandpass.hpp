@@ -7,9 +7,10 @@
 /// of order n (default 4): G(f) = [1 + (f_lo/f)^(2n)]^(-1/2) [1 + (f/f_hi)^(2n)]^(-1/2). The gain
 /// is real, so the phase is zero; at each band edge G = 1/sqrt(2) (-3 dB, the EN 13848-1
 /// convention of band limits at the half-power points). Record ends are extended by even
-/// reflection over two maximum wavelengths before the FFT, so that the circular convolution does
-/// not join the two ends. Masked samples are bridged by linear interpolation for the filter only
+/// reflection over two maximum wavelengths, so that the circular convolution does not join
+/// the two ends. Masked samples are bridged by linear interpolation for the filter only
 /// and are masked again in the output. See docs/signal_processing.md.
+#include <cstddef>
 #include <functional>
 #include <optional>
 #include <string>
@@ -35,19 +36,33 @@ Band ParseBand(const std::string& spec, Channel channel);
 /// The filter gain at spatial frequency f [cycles/m].
 double BandpassGain(double frequency_cpm, const Band& band, int order = 4);
 
+/// Records whose FFT period exceeds this many points are filtered in overlapping blocks of
+/// this size (overlap-save); shorter ones in one transform. See BandpassZeroPhaseEach.
+inline constexpr std::size_t kBandpassBlockFft = 65536;
+
 /// Zero-phase band-pass of a uniformly spaced record (NaN = masked, kept masked).
 std::vector<double> BandpassZeroPhase(const std::vector<double>& x, double spacing_m, const Band& band,
                                       int order = 4);
 
-/// Filters by each band in turn with one shared forward FFT and hands each result to
-/// `consume(band_index, y)` (y has x.size() values, NaN where x is masked; valid only during
-/// the call). Holds one FFT-sized workspace instead of one output per band.
+/// Filters by each band in turn, one forward transform shared by all of them, and hands the
+/// result out in pieces: `consume(band_index, first_sample, y, count)` gets samples
+/// [first_sample, first_sample + count) of the record filtered by bands[band_index] (NaN where
+/// x is masked; valid only during the call), each band's pieces in increasing order.
+///
+/// The filter is the circular convolution of the extended record (its period m, see
+/// docs/signal_processing.md) with the gain's impulse response. When m exceeds `max_fft_size`
+/// (0 = never), the record is filtered in overlap-save blocks of max_fft_size points (more if
+/// the bands need it) that overlap by at least 30 decay lengths of the impulse response: the
+/// result then differs from the one-transform result by about 1e-11 of its scale (test
+/// Bandpass.BlocksMatchOneTransform), and the memory is that of a few blocks, whatever the
+/// length of the record.
 void BandpassZeroPhaseEach(const std::vector<double>& x, double spacing_m, const std::vector<Band>& bands, int order,
-                           const std::function<void(std::size_t, const double*)>& consume);
+                           const std::function<void(std::size_t, std::size_t, const double*, std::size_t)>& consume,
+                           std::size_t max_fft_size = kBandpassBlockFft);
 
-/// The same for several bands at once: one forward FFT shared by all of them (the reflection
-/// padding is that of the longest band). Result i is the record filtered by bands[i].
+/// The same, collected: result i is the whole record filtered by bands[i].
 std::vector<std::vector<double>> BandpassZeroPhaseMany(const std::vector<double>& x, double spacing_m,
-                                                       const std::vector<Band>& bands, int order = 4);
+                                                       const std::vector<Band>& bands, int order = 4,
+                                                       std::size_t max_fft_size = kBandpassBlockFft);
 
 }  // namespace trackwave::dsp
