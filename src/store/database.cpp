@@ -3,6 +3,7 @@
 
 #include <SQLiteCpp/SQLiteCpp.h>
 #include <fmt/format.h>
+#include <sqlite3.h>
 
 #include <cmath>
 #include <cstring>
@@ -11,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "trackwave/core/error.hpp"
+#include "trackwave/core/memory.hpp"
 #include "trackwave/core/units.hpp"
 #include "trackwave/core/version.hpp"
 #include "trackwave/store/schema_scripts.hpp"
@@ -238,7 +240,7 @@ TrackRecord Database::LoadRecord(long long run_id) const {
       rec.repairs.push_back({q.getColumn(0).getString(), q.getColumn(1).getInt64(), q.getColumn(2).getString()});
   }
   SQLite::Statement segs(*db_, "SELECT id, start_chainage_m, spacing_m, sample_count FROM segments WHERE run_id = ? ORDER BY seq");
-  SQLite::Statement smp(*db_, "SELECT channel, data FROM segment_samples WHERE segment_id = ?");
+  SQLite::Statement smp(*db_, "SELECT channel, rowid, length(data) FROM segment_samples WHERE segment_id = ?");
   segs.bind(1, static_cast<int64_t>(run_id));
   while (segs.executeStep()) {
     Segment s;
@@ -249,12 +251,26 @@ TrackRecord Database::LoadRecord(long long run_id) const {
     smp.bind(1, static_cast<int64_t>(id));
     while (smp.executeStep()) {
       auto ch = ParseChannel(smp.getColumn(0).getString());
-      auto blob = smp.getColumn(1);
-      if (!ch || static_cast<std::size_t>(blob.getBytes()) != n * sizeof(double))
-        throw StorageError(fmt::format("{}: run {} segment {}: corrupt sample blob for channel {}", path_, run_id, id,
-                                       smp.getColumn(0).getString()));
-      std::vector<double> v(n);
-      std::memcpy(v.data(), blob.getBlob(), n * sizeof(double));
+      const auto bytes = static_cast<std::size_t>(smp.getColumn(2).getInt64());
+      auto corrupt = [&](const std::string& why) {
+        return StorageError(fmt::format("{}: run {} segment {}: sample blob for channel {}: {}", path_, run_id, id,
+                                        smp.getColumn(0).getString(), why));
+      };
+      if (!ch) throw corrupt("unknown channel");
+      if (bytes != n * sizeof(double))
+        throw corrupt(fmt::format("{} bytes, expected {} ({} samples)", bytes, n * sizeof(double), n));
+      if (bytes > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+        throw corrupt("larger than SQLite's 2 GiB blob limit");
+      // Incremental blob I/O reads straight into the channel: no intermediate copy of the blob.
+      std::vector<double> v;
+      ReservePrefaulted(v, n);
+      v.resize(n);
+      sqlite3_blob* blob = nullptr;
+      int rc = sqlite3_blob_open(db_->getHandle(), "main", "segment_samples", "data", smp.getColumn(1).getInt64(), 0,
+                                 &blob);
+      if (rc == SQLITE_OK) rc = sqlite3_blob_read(blob, v.data(), static_cast<int>(bytes), 0);
+      sqlite3_blob_close(blob);
+      if (rc != SQLITE_OK) throw corrupt(sqlite3_errstr(rc));
       s.channels[*ch] = std::move(v);
     }
     smp.reset();
