@@ -195,6 +195,29 @@ TEST(Reader, NumbersParseExactlyAsFromChars) {
   }
 }
 
+TEST(Reader, PlainAndDecoratedRowsGiveTheSameTable) {
+  // Plain rows take the one-pass path; spaces, quotes, exponents and text in unread columns
+  // send a row through the general splitter. Both must give the same values and line numbers.
+  auto p = CanonicalProfile();
+  std::string plain = "chainage_m,ll_left_mm,al_right_mm,speed_kmh\n";
+  std::string decorated = plain;
+  for (int i = 0; i < 200; ++i) {
+    const std::string c = std::to_string(i * 0.25), a = std::to_string((i % 13) * 0.37 - 2), b = "-0.125";
+    plain += c + "," + a + "," + b + ",350\n";
+    switch (i % 4) {
+      case 0: decorated += " " + c + " ,\"" + a + "\"," + b + ",350\n"; break;
+      case 1: decorated += c + "," + a + ",-1.25e-1,\"350\"\n"; break;
+      case 2: decorated += c + "," + a + "," + b + ",350,extra\n"; break;
+      default: decorated += c + ",\t" + a + "," + b + ",350 \r\n"; break;
+    }
+  }
+  const auto a = ParseTable(plain, p, "plain.csv"), b = ParseTable(decorated, p, "decorated.csv");
+  EXPECT_EQ(a.chainage_m, b.chainage_m);
+  for (Channel ch : {Channel::kLlLeft, Channel::kAlRight, Channel::kSpeed}) EXPECT_EQ(a.values.at(ch), b.values.at(ch));
+  EXPECT_EQ(a.LineOf(150), b.LineOf(150));
+  EXPECT_EQ(b.non_numeric.at(Channel::kLlLeft), 0);
+}
+
 TEST(Reader, StreamedFileEqualsInMemoryParse) {
   // 3 MiB of rows: the 1 MiB chunks cut lines anywhere; the streamed parse must give exactly
   // the in-memory result, and the streamed hash the in-memory hash.
