@@ -201,7 +201,7 @@ int RunSpectrum(const std::vector<std::string>& args, Context& ctx) {
 
 int RunGenerate(const std::vector<std::string>& args, Context& ctx) {
   const CommandSpec spec{"generate", "draw a seeded random irregularity from a reference spectrum (trackwave-csv)",
-                         "trackwave generate --model NAME --length-m L --seed S --out F.csv [--channel ll_left] [--spacing-m 0.25]",
+                         "trackwave generate --model NAME --length-m L --seed S --out F.csv [--channel ll_left] [--spacing-m 0.25] [--format table|json]",
                          "trackwave generate --model cn-ballastless-level --length-m 2000 --seed 7 --out synthetic.csv"};
   po::options_description opts("Options");
   opts.add_options()("model", po::value<std::string>()->required(), "spectrum model")(
@@ -210,8 +210,10 @@ int RunGenerate(const std::vector<std::string>& args, Context& ctx) {
       "channel", po::value<std::string>()->default_value("ll_left"), "column to write")(
       "spacing-m", po::value<double>()->default_value(0.25), "sample spacing [m]")(
       "start-m", po::value<double>()->default_value(0.0), "chainage of the first sample [m]")(
-      "out", po::value<std::string>()->required(), "output trackwave-csv file");
+      "out", po::value<std::string>()->required(), "output trackwave-csv file")(
+      "format", po::value<std::string>()->default_value("table"), "summary on stdout: table or json");
   auto vm = ParseArgs(spec, args, opts, nullptr, ctx);
+  const auto format = CheckFormat(vm["format"].as<std::string>(), {"table", "json"});
   const dsp::SpectrumModel* model;
   try {
     model = &dsp::FindSpectrumModel(vm["model"].as<std::string>());
@@ -234,7 +236,19 @@ int RunGenerate(const std::vector<std::string>& args, Context& ctx) {
   out << "chainage_m," << Info(ch).column << "\n";
   for (std::size_t i = 0; i < n; ++i) out << fmt::format("{:.2f},{:.4f}\n", start + dx * i, units::MToMm(x[i]));
   if (!out) throw InputError(fmt::format("{}: write failed", path));
-  ctx.Info(fmt::format("wrote {} samples of {} to {}", n, model->name, path));
+  double sum2 = 0;
+  for (double v : x) sum2 += v * v;
+  const double rms_mm = units::MToMm(std::sqrt(sum2 / static_cast<double>(n)));
+  if (format == "table") {
+    ctx.out << fmt::format("wrote {} samples ({:g} m at {:g} m) of {} to {}: rms {:.3f} mm\n", n, dx * (n - 1), dx,
+                           model->name, path, rms_mm);
+  } else {
+    ctx.out << nlohmann::json{{"model", model->name}, {"seed", vm["seed"].as<unsigned long long>()},
+                              {"channel", Info(ch).name}, {"samples", n}, {"spacing_m", dx},
+                              {"length_m", dx * static_cast<double>(n - 1)}, {"rms_mm", rms_mm}, {"out", path}}
+                   .dump(2)
+            << "\n";
+  }
   return 0;
 }
 

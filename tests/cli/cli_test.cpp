@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -197,6 +198,36 @@ TEST_F(Cli, ModalSimulateThresholdsInterfaces) {
   r = Run("analyze --db " + Db() + " --run 1 --line-speed-kmh 350 --format json");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_FALSE(nlohmann::json::parse(r.out)["runs"][0]["findings"].empty());
+}
+
+}  // namespace
+
+namespace {
+
+TEST_F(Cli, GenerateWritesTheRecordItReports) {
+  // The summary is of the record written: its sample count, and its rms equal (to the 4
+  // decimals of a mm the file carries) to the rms of the file's column; the same seed gives
+  // the same file.
+  const auto out = (dir_ / "g.csv").string(), again = (dir_ / "g2.csv").string();
+  auto r = Run("generate --model cn-ballastless-level --length-m 2000 --seed 7 --out " + out + " --format json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["samples"], 8001);
+  std::ifstream f(out);
+  std::string line;
+  std::size_t rows = 0;
+  double sum2 = 0;
+  while (std::getline(f, line)) {
+    if (line.empty() || line[0] == '#' || line.rfind("chainage_m", 0) == 0) continue;
+    const double v = std::stod(line.substr(line.find(',') + 1));
+    sum2 += v * v;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 8001u);
+  EXPECT_NEAR(std::sqrt(sum2 / rows), j["rms_mm"].get<double>(), 1e-4);
+  ASSERT_EQ(Run("generate --model cn-ballastless-level --length-m 2000 --seed 7 --out " + again).status, 0);
+  EXPECT_EQ(Slurp(out), Slurp(again));
+  EXPECT_EQ(Run("generate --model cn-ballastless-level --length-m 2000 --seed 7 --out " + out + " --format xml").status, 2);
 }
 
 }  // namespace
