@@ -28,12 +28,6 @@ void AddSourceOptions(po::options_description& opts) {
 // Converts an SI channel value to its edge unit (mm for geometry).
 double ToEdge(Channel c, double si) { return si / Info(c).si_per_edge_unit; }
 
-std::ofstream OpenOut(const std::string& path) {
-  std::ofstream f(path);
-  if (!f) throw InputError(fmt::format("{}: cannot open for writing", path));
-  return f;
-}
-
 }  // namespace
 
 int RunPsd(const std::vector<std::string>& args, Context& ctx) {
@@ -114,7 +108,8 @@ int RunFilter(const std::vector<std::string>& args, Context& ctx) {
   TrackRecord rec = LoadRecordFromArgs(vm, &label);
   if (!rec.Has(ch)) throw InputError(fmt::format("{}: has no channel {}", label, Info(ch).name));
   const std::string out_path = vm["out"].as<std::string>();
-  auto out = OpenOut(out_path);
+  OutputFile file(out_path);
+  std::ostream& out = file.stream();
   const std::string unit = std::string(Info(ch).edge_unit) == "mm" ? "mm" : "si";
   out << fmt::format("# source: {}\n# band: {}\n# filter: zero-phase Butterworth magnitude, order {} per edge, -3 dB at the band edges\n",
                      label, band.Label(), order);
@@ -139,7 +134,7 @@ int RunFilter(const std::vector<std::string>& args, Context& ctx) {
       }
     }
   }
-  if (!out) throw InputError(fmt::format("{}: write failed", out_path));
+  file.Commit();
   const double rms = count ? std::sqrt(sum2 / static_cast<double>(count)) : NAN;
   if (format == "table") {
     ctx.out << fmt::format("{} {} {}: rms {:.3f} {}, peak {:.3f} {} at {:.2f} m; {} samples written to {}\n", label,
@@ -229,13 +224,14 @@ int RunGenerate(const std::vector<std::string>& args, Context& ctx) {
                                            1.0 / model->max_wavelength_m, 1.0 / model->min_wavelength_m,
                                            vm["seed"].as<unsigned long long>());
   const auto path = vm["out"].as<std::string>();
-  auto out = OpenOut(path);
+  OutputFile file(path);
+  std::ostream& out = file.stream();
   const double start = vm["start-m"].as<double>();
   out << fmt::format("# generator: trackwave generate, model {}, seed {}\n# wavelength_min_m: {:g}\n# wavelength_max_m: {:g}\n",
                      model->name, vm["seed"].as<unsigned long long>(), model->min_wavelength_m, model->max_wavelength_m);
   out << "chainage_m," << Info(ch).column << "\n";
   for (std::size_t i = 0; i < n; ++i) out << fmt::format("{:.2f},{:.4f}\n", start + dx * i, units::MToMm(x[i]));
-  if (!out) throw InputError(fmt::format("{}: write failed", path));
+  file.Commit();
   double sum2 = 0;
   for (double v : x) sum2 += v * v;
   const double rms_mm = units::MToMm(std::sqrt(sum2 / static_cast<double>(n)));

@@ -2,6 +2,8 @@
 // The vehicle-track dynamics commands: modal, response, simulate, thresholds.
 #include <fmt/format.h>
 
+#include <optional>
+
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -228,12 +230,10 @@ int RunSimulate(const std::vector<std::string>& args, Context& ctx) {
   const std::string track_label = ApplyTrack(vm, so);
   if (auto why = so.Validate(); !why.empty()) throw UsageError("simulate: " + why);
   // Time histories stream to the file as they are computed: memory does not grow with the run.
-  std::ofstream history;
-  std::string out_path;
+  std::optional<OutputFile> history_file;
   if (vm.count("out")) {
-    out_path = vm["out"].as<std::string>();
-    history.open(out_path);
-    if (!history) throw InputError(fmt::format("{}: cannot open for writing", out_path));
+    history_file.emplace(vm["out"].as<std::string>());
+    std::ostream& history = history_file->stream();
     history << "time_s,lead_position_m,carbody_acc_z_ms2,carbody_acc_y_ms2,acc_z_above_bogie_1_ms2,"
                "acc_z_above_bogie_2_ms2,min_wheel_load_kn,max_wheel_load_kn,max_q_over_p,max_unloading_ratio,"
                "bogie1_z_mm,wheelset1_z_mm,rail_deflection_mm\n";
@@ -281,7 +281,7 @@ int RunSimulate(const std::vector<std::string>& args, Context& ctx) {
     input = {{"type", "profile"}, {"file", path}, {"channel", Info(ch).name}, {"from_m", longest->start_chainage_m},
              {"to_m", longest->end_chainage_m()}};
   }
-  if (history.is_open() && !history.flush()) throw InputError(fmt::format("{}: write failed", out_path));
+  if (history_file) history_file->Commit();
   nlohmann::json j{{"status", r.status},
                    {"message", r.message},
                    {"vehicle", vehicle.params.name},

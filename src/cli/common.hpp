@@ -3,6 +3,7 @@
 // Shared pieces of the subcommands: option parsing, output format, reporting. Only the CLI
 // includes Boost.ProgramOptions.
 #include <boost/program_options.hpp>
+#include <fstream>
 #include <functional>
 #include <iostream>
 #include <optional>
@@ -45,6 +46,25 @@ struct Context {
   void ProgressDone() const {
     if (stderr_is_terminal && verbosity != Verbosity::kQuiet) err << "\r\033[K" << std::flush;
   }
+};
+
+/// An output file written under a temporary name beside it and renamed into place by
+/// Commit(): a command that fails leaves no half-written file, and an earlier file of that
+/// name stays as it was.
+class OutputFile {
+ public:
+  explicit OutputFile(std::string path);  ///< throws InputError if it cannot be created
+  ~OutputFile();                          ///< removes the temporary unless committed
+  OutputFile(const OutputFile&) = delete;
+  OutputFile& operator=(const OutputFile&) = delete;
+  std::ostream& stream() { return out_; }
+  const std::string& path() const { return path_; }
+  void Commit();  ///< flushes, checks and renames; throws InputError on a failed write
+
+ private:
+  std::string path_, temp_;
+  std::ofstream out_;
+  bool committed_ = false;
 };
 
 struct CommandSpec {

@@ -231,3 +231,24 @@ TEST_F(Cli, GenerateWritesTheRecordItReports) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST_F(Cli, OutputFilesAppearWholeOrNotAtAll) {
+  // Written under a temporary name and renamed: after success only the output is there; a
+  // directory that does not exist is an error naming the file, with exit status 1.
+  const auto out = dir_ / "d3.csv";
+  auto r = Run("filter sample_data/line_a_up.csv --channel ll_left --band D3 --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::size_t files = 0;
+  for (const auto& e : fs::directory_iterator(dir_)) files += e.path().filename().string().find(".part") != std::string::npos;
+  EXPECT_EQ(files, 0u);
+  EXPECT_NE(Slurp(out).find("chainage_m,ll_left_mm,ll_left_D3_mm"), std::string::npos);
+  const auto missing = (dir_ / "no_such_dir" / "d3.csv").string();
+  r = Run("filter sample_data/line_a_up.csv --channel ll_left --band D3 --out " + missing);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find(missing + ": cannot open for writing"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(missing));
+}
+
+}  // namespace
