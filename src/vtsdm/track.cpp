@@ -4,9 +4,9 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <toml++/toml.h>
 #include <vector>
 
+#include "toml_reader.hpp"
 #include "track_window.hpp"
 #include "trackwave/core/error.hpp"
 
@@ -44,31 +44,15 @@ std::string TrackParameters::Validate() const {
 }
 
 TrackParameters ParseTrackToml(const std::string& text, const std::string& origin) {
-  toml::table root;
-  try {
-    root = toml::parse(text, origin);
-  } catch (const toml::parse_error& e) {
-    throw ConfigError(fmt::format("{}: line {}: {}", origin, e.source().begin.line, std::string(e.description())));
-  }
+  const toml::table root = detail::ParseTomlFile(text, origin);
   TrackParameters p;
   p.name = root["name"].value_or(p.name);
+  // Every key is optional: the defaults are the paper's Table 2 (docs/model.md).
+  const detail::TomlReader r(root, origin);
   auto number = [&](const char* section, const char* key, double scale, double& out) {
-    const auto* t = root[section].as_table();
-    const toml::node* node = t ? t->get(key) : nullptr;
-    if (!node) return;
-    auto v = node->value<double>();
-    if (!v || !std::isfinite(*v))
-      throw ConfigError(fmt::format("{}: {}.{}: expected a number", origin, section, key));
-    out = *v * scale;
+    r.Number(section, key, scale, out, false);
   };
-  auto integer = [&](const char* section, const char* key, int& out) {
-    const auto* t = root[section].as_table();
-    const toml::node* node = t ? t->get(key) : nullptr;
-    if (!node) return;
-    auto v = node->value<int64_t>();
-    if (!v) throw ConfigError(fmt::format("{}: {}.{}: expected an integer", origin, section, key));
-    out = static_cast<int>(*v);
-  };
+  auto integer = [&](const char* section, const char* key, int& out) { r.Integer(section, key, out, false); };
   number("rail", "mass_kg_per_m", 1, p.rail_mass_kg_per_m);
   number("rail", "youngs_modulus_mpa", 1e6, p.rail_youngs_modulus_pa);
   number("rail", "vertical_inertia_cm4", 1e-8, p.rail_vertical_inertia_m4);

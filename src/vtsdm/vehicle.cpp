@@ -4,39 +4,15 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <toml++/toml.h>
 
+#include "toml_reader.hpp"
 #include "trackwave/core/error.hpp"
 
 namespace trackwave::vtsdm {
 
 namespace {
 
-// Reads `section.key` as a number times `scale` into `out` if present; rejects non-numbers and,
-// when `positive`, values <= 0 (negative values are rejected always).
-class Reader {
- public:
-  Reader(const toml::table& root, std::string origin) : root_(root), origin_(std::move(origin)) {}
-  void Number(const char* section, const char* key, double scale, double& out, bool required = true) {
-    const auto* t = root_[section].as_table();
-    const toml::node* node = t ? t->get(key) : nullptr;
-    if (!node) {
-      if (required) Fail(section, key, "(missing)", "a number");
-      return;
-    }
-    auto v = node->value<double>();
-    if (!v) Fail(section, key, "(not a number)", "a number");
-    if (!(*v >= 0) || !std::isfinite(*v)) Fail(section, key, fmt::format("{}", *v), "a finite number >= 0");
-    out = *v * scale;
-  }
-  [[noreturn]] void Fail(const char* section, const char* key, const std::string& value, const char* expected) const {
-    throw ConfigError(fmt::format("{}: {}.{} = {}: expected {}", origin_, section, key, value, expected));
-  }
-
- private:
-  const toml::table& root_;
-  std::string origin_;
-};
+using detail::TomlReader;
 
 constexpr double kMega = 1e6, kKilo = 1e3;
 
@@ -88,16 +64,11 @@ std::string VehicleParameters::Validate() const {
 }
 
 VehicleParameters ParseVehicleToml(const std::string& text, const std::string& origin) {
-  toml::table root;
-  try {
-    root = toml::parse(text, origin);
-  } catch (const toml::parse_error& e) {
-    throw ConfigError(fmt::format("{}: line {}: {}", origin, e.source().begin.line, std::string(e.description())));
-  }
+  const toml::table root = detail::ParseTomlFile(text, origin);
   VehicleParameters p;
   p.source = origin;
   p.name = root["name"].value_or(std::string("unnamed vehicle"));
-  Reader r(root, origin);
+  const TomlReader r(root, origin);
   for (auto [section, body] : {std::pair{"carbody", &p.carbody}, {"bogie", &p.bogie}, {"wheelset", &p.wheelset}}) {
     r.Number(section, "mass_kg", 1.0, body->mass_kg);
     r.Number(section, "roll_inertia_kgm2", 1.0, body->roll_inertia_kgm2);
