@@ -328,6 +328,8 @@ class TableParser {
       if (slot == kFieldSkipped) {
         q = static_cast<const char*>(std::memchr(p, delim, static_cast<std::size_t>(end - p)));
         if (!q) q = end;
+        // A quoted field may hold the delimiter: only the general splitter places the next fields.
+        if (std::memchr(p, '"', static_cast<std::size_t>(q - p))) return false;
       } else {
         double v;
         q = ScanSimpleDecimal(p, end, v);

@@ -52,6 +52,16 @@ TEST(Profile, ScaleSignAndPositions) {
   EXPECT_DOUBLE_EQ(rec.segments[0].channels.at(Channel::kLlLeft)[1], -0.02);  // 4 cm * 0.5 * -1
 }
 
+TEST(Profile, QuotedUnreadColumnHoldingTheDelimiter) {
+  // The remark column is not read, but its quoted comma must not shift the columns after it.
+  auto p = ParseProfile(
+      "name = \"remarks\"\n[chainage]\nformat = \"m\"\nposition = 1\n"
+      "[[channel]]\nname = \"ll_left\"\nposition = 3\nunit = \"mm\"\n",
+      "p.toml");
+  const auto t = ParseTable("m,remark,ll\n0,plain,1.5\n0.25,\"bridge,7,km 12\",2.5\n0.5,,3.5\n", p, "f.csv");
+  EXPECT_EQ(t.values.at(Channel::kLlLeft), (std::vector<double>{1.5e-3, 2.5e-3, 3.5e-3}));
+}
+
 TEST(Profile, RaitaLayout) {
   const auto p = BuiltinProfileByName("raita-tg-master");
   const auto rec = ReadRecordFile(std::string(TRACKWAVE_SOURCE_DIR) + "/tests/data/io/raita_layout_sample.csv", p);
