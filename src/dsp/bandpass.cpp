@@ -54,13 +54,14 @@ double EvenPower(double x, int order) {
 }
 }  // namespace
 
+// Written as 1 / sqrt((1 + a/u)(1 + u)) with u = (f/f_hi)^(2n), a = (f_lo/f_hi)^(2n): no pow,
+// one division and one square root; IEEE infinities give the right limit (G -> 0) when u
+// underflows or overflows.
 double BandpassGain(double f, const Band& band, int order) {
   if (f <= 0) return 0.0;
-  const double f_lo = 1.0 / band.max_wavelength_m;
-  const double f_hi = 1.0 / band.min_wavelength_m;
-  const double hp = 1.0 / std::sqrt(1.0 + EvenPower(f_lo / f, order));
-  const double lp = 1.0 / std::sqrt(1.0 + EvenPower(f / f_hi, order));
-  return hp * lp;
+  const double u = EvenPower(f * band.min_wavelength_m, order);
+  const double a = EvenPower(band.min_wavelength_m / band.max_wavelength_m, order);
+  return 1.0 / std::sqrt((1.0 + a / u) * (1.0 + u));
 }
 
 std::vector<double> BandpassZeroPhase(const std::vector<double>& x, double spacing_m, const Band& band,
@@ -121,6 +122,11 @@ class ExtendedRecord {
     ramp_to_ = Record(pad_);             // the first sample of the left reflection
   }
 
+  /// Sets y[j - j0] to NaN for the masked samples j of [j0, j0 + count).
+  void Mask(std::size_t j0, std::size_t count, double* y) const {
+    ForEachMasked(j0, count, [&](const Run&, std::size_t j) { y[j - j0] = std::numeric_limits<double>::quiet_NaN(); });
+  }
+
   /// out[i] = e[(start + i) mod m], i < count; start may be negative.
   void Fill(long long start, std::size_t count, double* out) const {
     const auto m = static_cast<long long>(m_);
@@ -158,6 +164,13 @@ class ExtendedRecord {
     }
   };
 
+  // Calls f(run, j) for each masked sample j of [j0, j0 + count).
+  template <typename F>
+  void ForEachMasked(std::size_t j0, std::size_t count, F f) const {
+    auto it = std::upper_bound(runs_.begin(), runs_.end(), j0, [](std::size_t v, const Run& r) { return v < r.end; });
+    for (; it != runs_.end() && it->begin < j0 + count; ++it)
+      for (std::size_t j = std::max(it->begin, j0); j < std::min(it->end, j0 + count); ++j) f(*it, j);
+  }
   const Run* RunAt(std::size_t j) const {
     auto it = std::upper_bound(runs_.begin(), runs_.end(), j, [](std::size_t v, const Run& r) { return v < r.end; });
     return it != runs_.end() && it->begin <= j ? &*it : nullptr;
@@ -169,9 +182,7 @@ class ExtendedRecord {
   void CopyRecord(std::size_t j0, std::size_t count, double* out) const {
     const double* x = x_.data() + j0;
     for (std::size_t k = 0; k < count; ++k) out[k] = x[k] - mean_;
-    auto it = std::upper_bound(runs_.begin(), runs_.end(), j0, [](std::size_t v, const Run& r) { return v < r.end; });
-    for (; it != runs_.end() && it->begin < j0 + count; ++it)
-      for (std::size_t j = std::max(it->begin, j0); j < std::min(it->end, j0 + count); ++j) out[j - j0] = it->At(j);
+    ForEachMasked(j0, count, [&](const Run& run, std::size_t j) { out[j - j0] = run.At(j); });
   }
 
   const std::vector<double>& x_;
@@ -181,19 +192,9 @@ class ExtendedRecord {
   double ramp_from_ = 0, ramp_to_ = 0;
 };
 
-// G(k df) / scale for the bins of one transform. Written as 1 / sqrt((1 + a/u)(1 + u)) with
-// u = (f/f_hi)^(2n), a = (f_lo/f_hi)^(2n): no pow, one division and one square root per bin,
-// a loop the compiler vectorises; IEEE infinities give the right limits (G -> 0) when u
-// underflows or overflows.
+// G(k df) * scale for the bins of one transform, once per call for all its blocks.
 void BandGains(const Band& band, int order, double df, double scale, std::size_t bins, double* gain) {
-  const double f_hi = 1.0 / band.min_wavelength_m;
-  const double a = EvenPower(band.min_wavelength_m / band.max_wavelength_m, order);
-  const double step = df / f_hi;
-  gain[0] = 0.0;  // the mean is removed: zero at DC
-  for (std::size_t k = 1; k < bins; ++k) {
-    const double u = EvenPower(static_cast<double>(k) * step, order);
-    gain[k] = scale / std::sqrt((1.0 + a / u) * (1.0 + u));
-  }
+  for (std::size_t k = 0; k < bins; ++k) gain[k] = scale * BandpassGain(static_cast<double>(k) * df, band, order);
 }
 
 std::size_t NextPowerOfTwo(std::size_t n) {
@@ -271,8 +272,7 @@ void BandpassZeroPhaseEach(const std::vector<double>& x, double spacing_m, const
       for (std::size_t k = 0; k < bins; ++k) spec[k] = spectrum[k] * g[k];
       fft.Inverse();
       double* y = fft.real() + first_out;
-      for (std::size_t i = 0; i < count; ++i)
-        if (std::isnan(x[o + i])) y[i] = nan;
+      extended.Mask(o, count, y);
       consume(bi, o, y, count);
     }
   }

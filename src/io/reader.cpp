@@ -646,7 +646,7 @@ RawTable ParseFile(const std::string& path, const ReaderProfile& profile) {
   // One buffer for the whole file: the unfinished last line of a chunk is moved to its front
   // and the next chunk is read after it (no allocation per chunk).
   std::string buffer, decoded;
-  std::size_t carried = 0;
+  std::size_t carried = 0, consumed = 0;  // consumed: file bytes before the buffer's start
   bool begun = false;
   while (true) {
     buffer.resize(carried + kChunkBytes);
@@ -666,7 +666,7 @@ RawTable ParseFile(const std::string& path, const ReaderProfile& profile) {
     }
     std::string_view text(buffer.data(), usable);
     if (profile.encoding != "utf-8") {
-      decoded = DecodeToUtf8(std::string(text), profile.encoding, path);  // line ends are ASCII in GBK too
+      decoded = DecodeToUtf8(text, profile.encoding, path, consumed);  // line ends are ASCII in GBK too
       text = decoded;
     }
     if (!begun) {
@@ -679,6 +679,7 @@ RawTable ParseFile(const std::string& path, const ReaderProfile& profile) {
     parser.Lines(text, t);
     if (last) break;
     carried = filled - usable;
+    consumed += usable;
     std::memmove(buffer.data(), buffer.data() + usable, carried);
   }
   parser.End(t);
@@ -708,7 +709,8 @@ TrackRecord ReadRecordFile(const std::string& path, const ReaderProfile& profile
   return BuildRecord(ParseFile(path, profile), profile.repair);
 }
 
-std::string DecodeToUtf8(const std::string& bytes, const std::string& encoding, const std::string& origin) {
+std::string DecodeToUtf8(std::string_view bytes, const std::string& encoding, const std::string& origin,
+                         std::size_t file_offset) {
   std::string from = encoding == "gbk" ? "GBK" : encoding == "gb18030" ? "GB18030" : encoding;
   iconv_t cd = iconv_open("UTF-8", from.c_str());
   if (cd == reinterpret_cast<iconv_t>(-1))
@@ -729,8 +731,8 @@ std::string DecodeToUtf8(const std::string& bytes, const std::string& encoding, 
       }
       std::size_t offset = bytes.size() - in_left;
       iconv_close(cd);
-      throw InputError(fmt::format("{}: byte offset {}: bytes 0x{:02x}... are not valid {} text",
-                                   origin, offset, static_cast<unsigned char>(bytes[offset]), encoding));
+      throw InputError(fmt::format("{}: byte offset {}: bytes 0x{:02x}... are not valid {} text", origin,
+                                   file_offset + offset, static_cast<unsigned char>(bytes[offset]), encoding));
     }
   }
   iconv_close(cd);

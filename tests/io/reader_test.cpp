@@ -244,6 +244,28 @@ TEST(Reader, StreamedFileEqualsInMemoryParse) {
   std::remove(path.c_str());
 }
 
+TEST(Reader, InvalidBytesAreReportedAtTheirFileOffset) {
+  // The file is decoded chunk by chunk; the offset named must still be the file's.
+  std::string text = "chainage_m,ll_left_mm\n";
+  for (int i = 0; text.size() < (3u << 19); ++i) text += std::to_string(i * 0.25) + ",1.5\n";
+  const std::size_t bad = text.size() + 4;
+  text += "1e9,\xFF\xFF\n";
+  const auto path = std::string(TRACKWAVE_BINARY_DIR) + "/gbk_offset_test.csv";
+  {
+    std::ofstream f(path, std::ios::binary);
+    f << text;
+  }
+  auto p = CanonicalProfile();
+  p.encoding = "gbk";
+  try {
+    ParseFile(path, p);
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("byte offset " + std::to_string(bad) + ":"), std::string::npos) << e.what();
+  }
+  std::remove(path.c_str());
+}
+
 TEST(Reader, Sha256OfKnownString) {
   EXPECT_EQ(Sha256Hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
 }

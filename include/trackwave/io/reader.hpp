@@ -2,6 +2,7 @@
 #pragma once
 /// Reading a delimited export into raw rows, and validating/repairing them into a TrackRecord.
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -47,9 +48,10 @@ TrackRecord ReadRecordFile(const std::string& path, const ReaderProfile& profile
 std::string ReadFileBytes(const std::string& path);
 
 /// Converts text in `encoding` (utf-8, gbk, gb18030) to UTF-8. Throws InputError on bytes that
-/// are not valid in that encoding, naming the byte offset.
-std::string DecodeToUtf8(const std::string& bytes, const std::string& encoding,
-                         const std::string& origin);
+/// are not valid in that encoding, naming their byte offset in the file (`bytes` starting at
+/// file offset `file_offset`).
+std::string DecodeToUtf8(std::string_view bytes, const std::string& encoding, const std::string& origin,
+                         std::size_t file_offset = 0);
 
 /// Hex SHA-256 of the bytes: the identity of an ingested file.
 std::string Sha256Hex(const std::string& bytes);
