@@ -41,6 +41,7 @@ VehicleStepper::VehicleStepper(const VehicleModel& m, const CreepModel& creep, d
   const VehicleMatrix stiffness = with_creep ? VehicleMatrix(m.stiffness + creep.stiffness) : restrained;
   dynamic_ = MakeContext(stiffness, k_.a0 * VehicleMatrix(m.mass) + k_.a1 * damping_, true, with_creep);
   q_.setZero();
+  d_.setZero();
   v_.setZero();
   a_.setZero();
   z_.setZero();
@@ -104,7 +105,7 @@ void VehicleStepper::Residual(const Context& c, const WheelVector& rail_height, 
   rv_ -= gravity_ + external;
   if (c.inertia) {
     // Newmark kinematics at n+1 for this q (M is diagonal).
-    a1_ = k_.a0 * (q_ - q_n_) - k_.a2 * v_n_ - k_.a3 * a_n_;
+    a1_ = k_.a0 * d_ - k_.a2 * v_n_ - k_.a3 * a_n_;
     v1_ = v_n_ + k_.dt * ((1 - k_.gamma) * a_n_ + k_.gamma * a1_);
   } else {
     a1_.setZero();
@@ -179,7 +180,8 @@ bool VehicleStepper::Solve(const Context& c, const WheelVector& rail_height, con
         dz_ = schur_lu_.solve(rz_);
       }
       y_.noalias() -= c.a0_inverse_b * dz_;
-      q_ -= y_;
+      d_ -= y_;
+      q_ = q_n_ + d_;
       z_ -= dz_;
       continue;
     }
@@ -204,7 +206,8 @@ bool VehicleStepper::Solve(const Context& c, const WheelVector& rail_height, con
     }
     r_ << rv_, rz_;
     dx_ = full_lu_.solve(r_);
-    q_ -= dx_.head<kVehicleDofs>();
+    d_ -= dx_.head<kVehicleDofs>();
+    q_ = q_n_ + d_;
     z_ -= dx_.tail<kRailUnknowns>();
   }
   iterations_ = max_iterations + kModifiedIterations;
@@ -215,6 +218,8 @@ bool VehicleStepper::SolveStatic(const RailMatrix& static_compliance, int max_it
   RailResponse rails;
   rails.rigid = false;
   rails.compliance = static_compliance;
+  q_n_ = q_;
+  d_.setZero();
   const bool ok = Solve(static_, WheelVector::Zero(), VehicleVector::Zero(), rails, max_iterations);
   for (int j = 0; j < kWheels; ++j) lateral_push_[j] = 0;
   return ok;
@@ -226,7 +231,8 @@ bool VehicleStepper::Step(const WheelVector& rail_height, const VehicleVector& e
   a_n_ = a_;
   // Predictor: the vehicle moving on with its acceleration, the rails answering the last step's
   // forces; Newton corrects both (fewer iterations than starting from the last state).
-  q_.noalias() += k_.dt * v_n_ + (0.5 * k_.dt * k_.dt) * a_n_;
+  d_ = k_.dt * v_n_ + (0.5 * k_.dt * k_.dt) * a_n_;
+  q_ = q_n_ + d_;
   if (!rails.rigid) {
     z_ = rails.predicted;
     z_.noalias() -= rails.compliance * force_;
@@ -234,7 +240,7 @@ bool VehicleStepper::Step(const WheelVector& rail_height, const VehicleVector& e
   rail_offset_force_.noalias() = contact_y_.transpose() * ((f22_ / speed_) * rails.lateral_velocity_offset);
   const bool converged = Solve(dynamic_, rail_height, external, rails, o_.max_iterations);
   // The kinematics of the final iterate (Residual set v1, a1 for the q before its last update).
-  a_ = k_.a0 * (q_ - q_n_) - k_.a2 * v_n_ - k_.a3 * a_n_;
+  a_ = k_.a0 * d_ - k_.a2 * v_n_ - k_.a3 * a_n_;
   v_ = v_n_ + k_.dt * ((1 - k_.gamma) * a_n_ + k_.gamma * a_);
   for (int j = 0; j < kWheels; ++j) lateral_push_[j] = -lateral_load_(j);
   return converged;

@@ -18,8 +18,9 @@
 // kModifiedIterations or its residual grew. Converged when
 // |force residual| <= tolerance * S and |rail residual| <= tolerance * d0 S / P0, S the step's
 // largest generalised force (non-inertial or inertial, at least the static wheel load P0) and d0
-// the Hertz deflection at P0 (NewmarkOptions::tolerance: one tolerance for every run). All storage is fixed-size or
-// allocated at construction: a step allocates nothing.
+// the Hertz deflection at P0 (NewmarkOptions::tolerance: one tolerance for every run). The
+// vehicle unknown is the step's increment d = q_{n+1} - q_n (see q_, d_ below). All storage is
+// fixed-size or allocated at construction: a step allocates nothing.
 #include <Eigen/Core>
 #include <Eigen/LU>
 #include <Eigen/SparseCore>
@@ -123,7 +124,11 @@ class VehicleStepper {
   Context static_, dynamic_;
 
   // State and workspace.
-  VehicleVector q_, v_, a_, q_n_, v_n_, a_n_, v1_, a1_, rv_, y_, rail_offset_force_;
+  // The iterate is q = q_n + d with the step's increment d as the unknown: the inertial force
+  // a0 M (q - q_n) formed from two absolute displacements would carry their round-off times
+  // a0 M (about 3e-5 N at dt = 0.25 ms, near the tolerance of 1e-9 P0), so that Newton
+  // stalled above the tolerance on small time steps.
+  VehicleVector q_, d_, v_, a_, q_n_, v_n_, a_n_, v1_, a1_, rv_, y_, rail_offset_force_;
   RailVector z_, force_, rz_, dz_, t_;
   WheelLoads p_{}, kt_{}, lateral_push_{};
   WheelVector lateral_load_;

@@ -133,5 +133,32 @@ TEST(FlexibleTrack, UnloadingOnTbt3352IsIndependentOfTimeStepAndRailElements) {
   EXPECT_NEAR(base.first / expected_max, 1.0, 0.3) << base.first << " vs " << expected_max;
 }
 
+// Small time steps converge: the Newton iterate is the step's increment, not the absolute
+// displacement (vehicle_stepper.hpp). With absolute displacements the inertial force
+// a0 M (q - q_n) carried their round-off times a0 M, about 3e-5 N at dt = 0.25 ms against the
+// tolerance of 1e-9 P0 = 6.9e-5 N: 569 of 17077 steps of this run did not converge on the
+// flexible track (and 574 on rigid rails), at 0.1 ms 35562 of 42693 on rigid rails; 1 and
+// 0.5 ms were fine. And the small steps give the 1 ms answer.
+TEST(FlexibleTrack, SmallTimeStepsConvergeAndAgree) {
+  const auto veh = vtsdm::testing::Crh380();
+  const auto in = testing::GeneratedTrack(400, 0.25, 3352);
+  auto run = [&](bool flexible, double dt_s) {
+    vtsdm::SimulationOptions o;
+    o.speed_ms = units::KmhToMs(kSpeedKmh);
+    o.flexible_track = flexible;
+    o.newmark.dt_s = dt_s;
+    const auto r = vtsdm::SimulateTrackInput(veh, in, o);
+    EXPECT_EQ(r.status, "ok") << (flexible ? "flexible" : "rigid") << " track, dt " << dt_s << " s: " << r.message;
+    EXPECT_EQ(r.not_converged_steps, 0);
+    return *std::max_element(r.acc_z[0].begin(), r.acc_z[0].end(), [](double a, double b) { return std::abs(a) < std::abs(b); });
+  };
+  const double flexible = run(true, 1e-3), rigid = run(false, 1e-3);
+  // The carbody responds below 10 Hz: 1 ms already resolves it (seen max 0.06873 and 0.06877 m/s^2
+  // on the flexible track at 1 and 0.25 ms; 0.06774 m/s^2 on rigid rails at 1, 0.25 and 0.1 ms).
+  EXPECT_NEAR(run(true, 0.25e-3) / flexible, 1.0, 0.01);
+  EXPECT_NEAR(run(false, 0.25e-3) / rigid, 1.0, 0.01);
+  EXPECT_NEAR(run(false, 0.1e-3) / rigid, 1.0, 0.01);
+}
+
 }  // namespace
 }  // namespace trackwave::response
