@@ -9,7 +9,7 @@ target_link_libraries(vtsdm_benchmark PRIVATE trackwave::params benchmark::bench
 target_compile_definitions(vtsdm_benchmark PRIVATE TRACKWAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(frf_benchmark frf_benchmark.cpp)
 target_link_libraries(frf_benchmark PRIVATE trackwave::response trackwave::params benchmark::benchmark)
-target_include_directories(frf_benchmark PRIVATE ${PROJECT_SOURCE_DIR}/tests/response ${PROJECT_SOURCE_DIR}/tests/vtsdm)
+target_include_directories(frf_benchmark PRIVATE ${PROJECT_SOURCE_DIR}/tests/response)
 target_compile_definitions(frf_benchmark PRIVATE TRACKWAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The time engine's real-time factor and one threshold row (issue 7 section 4, issue 11).
 add_executable(time_engine_benchmark time_engine_benchmark.cpp)

@@ -27,7 +27,7 @@ constexpr double kSpeedKmh = 350;
 // One iteration: the vehicle linearised at 350 km/h, then `apply` on the 100 km.
 template <class Apply>
 void Run(benchmark::State& state, Apply apply) {
-  static const auto vehicle = vtsdm::testing::Crh380();
+  static const auto vehicle = bench::Crh380();
   const auto& in = Track100km();
   const double v = units::KmhToMs(kSpeedKmh);
   double running_s = 0;
@@ -62,7 +62,7 @@ void BM_FrfDirect100km350(benchmark::State& state) {
 BENCHMARK(BM_FrfDirect100km350)->Unit(benchmark::kMillisecond);
 
 void BM_LinearisedVehicle350(benchmark::State& state) {
-  static const auto vehicle = vtsdm::testing::Crh380();
+  static const auto vehicle = bench::Crh380();
   for (auto _ : state) {
     const vtsdm::LinearisedVehicle lv(vehicle, units::KmhToMs(kSpeedKmh));
     benchmark::DoNotOptimize(lv.slowest_decay_per_s());
