@@ -20,8 +20,23 @@ SimulationResult SimulateSine(const VehicleParameters& vehicle, const SineExcita
     throw ConfigError(fmt::format("sine: wavelength {} m, amplitude {} m, {} waves: expected wavelength > 0, "
                                   "amplitude >= 0 and at least 3 waves", sine.wavelength_m, sine.amplitude_m, sine.waves));
   const double x0 = sine.start_m, x1 = sine.start_m + sine.waves * sine.wavelength_m;
+  // The sine starts at zero with slope 2 pi A / lambda: entered straight from level track, the
+  // rail would have a kink there, a step in every wheel's vertical (or lateral) velocity that
+  // rings the wheelsets on their contact springs (on rigid rails an unloading of 0.18 for
+  // 110:2 at 350 km/h against 0.04 on the sine itself). So the last L = min(lambda / 4, lead-in)
+  // of level track before the sine blend into it with the quintic that matches the sine's value
+  // (0), slope and curvature (0) at x0 and is flat (C2) where it leaves the level track: the
+  // profile is C2 everywhere and the N waves are unchanged. The blend dips by 0.198 s0 L
+  // (s0 = 2 pi A / lambda) below zero: 0.06 A for 110 m with the 5 m lead-in.
+  const double blend = std::min(sine.wavelength_m / 4, o.lead_in_m);
+  const double slope = 2 * units::kPi * sine.amplitude_m / sine.wavelength_m;
   auto shape = [=](double x) {
-    return (x >= x0 && x <= x1) ? sine.amplitude_m * std::sin(2 * units::kPi * (x - x0) / sine.wavelength_m) : 0.0;
+    if (x >= x0 && x <= x1) return sine.amplitude_m * std::sin(2 * units::kPi * (x - x0) / sine.wavelength_m);
+    if (x < x0 && x > x0 - blend) {
+      const double xi = (x - (x0 - blend)) / blend;  // 0 on level track, 1 at the sine's start
+      return slope * blend * xi * xi * xi * (-4 + xi * (7 - 3 * xi));
+    }
+    return 0.0;
   };
   RunSpec spec;
   spec.lateral = sine.direction == Direction::kLateral;
