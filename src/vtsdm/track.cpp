@@ -198,79 +198,145 @@ void BeamChainSolver::Solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const 
   }
 }
 
+namespace {
+
+// out[0, S) = init + A x + B y for column-major blocks A (na columns) and B (nb columns) of S
+// rows. S is a compile-time multiple of 4, so the sums stay in vector registers; the columns
+// alternate between two sums so that consecutive multiply-adds do not wait for each other.
+template <int S>
+void CombineFixed(const double* init, const double* a, int na, const double* x, const double* b, int nb,
+                  const double* y, double* out) {
+  using Column = Eigen::Matrix<double, S, 1>;
+  Column even = init ? Column(Eigen::Map<const Column>(init)) : Column::Zero(), odd = Column::Zero();
+  auto add = [&](const double* m, int n, const double* v) {
+    int c = 0;
+    for (; c + 1 < n; c += 2, m += 2 * S) {
+      even.noalias() += Eigen::Map<const Column>(m) * v[c];
+      odd.noalias() += Eigen::Map<const Column>(m + S) * v[c + 1];
+    }
+    if (c < n) even.noalias() += Eigen::Map<const Column>(m) * v[c];
+  };
+  add(a, na, x);
+  add(b, nb, y);
+  Eigen::Map<Column> result(out);
+  result = even + odd;
+}
+
+void Combine(int stride, const double* init, const double* a, int na, const double* x, const double* b, int nb,
+             const double* y, double* out) {
+  switch (stride) {
+    case 4: return CombineFixed<4>(init, a, na, x, b, nb, y, out);
+    case 8: return CombineFixed<8>(init, a, na, x, b, nb, y, out);
+    case 12: return CombineFixed<12>(init, a, na, x, b, nb, y, out);
+    case 16: return CombineFixed<16>(init, a, na, x, b, nb, y, out);
+    case 20: return CombineFixed<20>(init, a, na, x, b, nb, y, out);
+    case 24: return CombineFixed<24>(init, a, na, x, b, nb, y, out);
+    default:
+      for (int r = 0; r < stride; ++r) out[r] = init ? init[r] : 0.0;
+      for (int c = 0; c < na; ++c)
+        for (int r = 0; r < stride; ++r) out[r] += a[c * stride + r] * x[c];
+      for (int c = 0; c < nb; ++c)
+        for (int r = 0; r < stride; ++r) out[r] += b[c * stride + r] * y[c];
+  }
+}
+
+}  // namespace
+
 bool BlockChainSolver::Factorise(const Eigen::SparseMatrix<double>& a, const std::vector<int>& block_of) {
   const int n = static_cast<int>(a.rows());
-  const int blocks = *std::max_element(block_of.begin(), block_of.end()) + 1;
-  size_.assign(blocks, 0);
-  for (int b : block_of) ++size_[b];
-  start_.assign(blocks + 1, 0);
-  for (int b = 0; b < blocks; ++b) {
-    if (size_[b] == 0) return false;
-    start_[b + 1] = start_[b] + size_[b];
+  const int count = *std::max_element(block_of.begin(), block_of.end()) + 1;
+  std::vector<int> size(count, 0);
+  for (int b : block_of) ++size[b];
+  blocks_.assign(count, Block{});
+  int padded = 0;
+  for (int b = 0; b < count; ++b) {
+    if (size[b] == 0) return false;
+    blocks_[b].start = padded;
+    blocks_[b].size = size[b];
+    blocks_[b].stride = (size[b] + 3) / 4 * 4;
+    padded += blocks_[b].stride;
   }
-  std::vector<int> local(n), fill(blocks, 0);
-  order_.assign(n, 0);
+  std::vector<int> local(n), fill(count, 0);
+  order_.assign(padded, -1);
   for (int i = 0; i < n; ++i) {
     local[i] = fill[block_of[i]]++;
-    order_[start_[block_of[i]] + local[i]] = i;
+    order_[blocks_[block_of[i]].start + local[i]] = i;
   }
-  std::vector<Eigen::MatrixXd> diag(blocks), off(blocks);  // off[i] = A_{i,i+1}
-  back_.assign(blocks, {});
-  for (int b = 0; b < blocks; ++b) {
-    diag[b] = Eigen::MatrixXd::Zero(size_[b], size_[b]);
-    if (b + 1 < blocks) off[b] = Eigen::MatrixXd::Zero(size_[b], size_[b + 1]);
+  std::vector<Eigen::MatrixXd> diag(count), off(count);  // off[i] = A_{i,i+1}
+  for (int b = 0; b < count; ++b) {
+    diag[b] = Eigen::MatrixXd::Zero(size[b], size[b]);
+    if (b + 1 < count) off[b] = Eigen::MatrixXd::Zero(size[b], size[b + 1]);
   }
   for (int c = 0; c < a.outerSize(); ++c)
     for (Eigen::SparseMatrix<double>::InnerIterator it(a, c); it; ++it) {
       const int r = static_cast<int>(it.row()), br = block_of[r], bc = block_of[c];
       if (br == bc) diag[br](local[r], local[c]) += it.value();
       else if (bc == br + 1) off[br](local[r], local[c]) += it.value();
-      else if (br == bc + 1) back_[br].push_back({local[r], local[c], it.value()});
-      else if (it.value() != 0) return false;  // couples blocks that are not neighbours
+      else if (br != bc + 1 && it.value() != 0) return false;  // couples blocks that are not neighbours
     }
-  d_inverse_.assign(blocks, Eigen::MatrixXd());
-  // D_0 = A_00, D_i = A_ii - A_{i,i-1} D_{i-1}^-1 A_{i-1,i}.
-  int largest = 0;
-  for (int b = 0; b < blocks; ++b) {
+  // D_0 = A_00, D_i = A_ii - A_{i,i-1} D_{i-1}^-1 A_{i-1,i}. Stored: D_i^-1, -W_i = -D_i^-1 A_{i,i-1}
+  // and -U_i = -D_i^-1 A_{i,i+1}, W and U on the columns where the coupling has a nonzero.
+  values_.clear();
+  columns_.clear();
+  Eigen::MatrixXd d_inverse;
+  auto store = [&](const Block& bl, const Eigen::VectorXd& col) {
+    for (int r = 0; r < bl.stride; ++r) values_.push_back(r < bl.size ? col(r) : 0.0);
+  };
+  auto store_coupling = [&](Block& bl, const Eigen::MatrixXd& coupling, int neighbour, Coupling& out) {
+    out.values = values_.size();
+    out.begin = static_cast<int>(columns_.size());
+    const Eigen::MatrixXd m = -(d_inverse * coupling);
+    for (int c = 0; c < coupling.cols(); ++c)
+      if ((coupling.col(c).array() != 0).any()) {
+        store(bl, m.col(c));
+        columns_.push_back(blocks_[neighbour].start + c);
+      }
+    out.end = static_cast<int>(columns_.size());
+  };
+  for (int b = 0; b < count; ++b) {
+    Block& bl = blocks_[b];
     Eigen::MatrixXd d = diag[b];
-    if (b > 0) d.noalias() -= off[b - 1].transpose() * d_inverse_[b - 1] * off[b - 1];
+    if (b > 0) d.noalias() -= off[b - 1].transpose() * d_inverse * off[b - 1];
     Eigen::LLT<Eigen::MatrixXd> llt(d);
     if (llt.info() != Eigen::Success) throw NumericalError("track window: the stiffness matrix is not positive definite");
-    d_inverse_[b] = llt.solve(Eigen::MatrixXd::Identity(size_[b], size_[b]));
-    largest = std::max(largest, size_[b]);
+    d_inverse = llt.solve(Eigen::MatrixXd::Identity(size[b], size[b]));
+    bl.d_inverse = values_.size();
+    for (int c = 0; c < bl.size; ++c) store(bl, d_inverse.col(c));
+    if (b > 0) store_coupling(bl, off[b - 1].transpose(), b - 1, bl.back);
+    if (b + 1 < count) store_coupling(bl, off[b], b + 1, bl.forward);
   }
-  largest_ = largest;
   return true;
 }
 
 BlockChainSolver::Workspace BlockChainSolver::MakeWorkspace() const {
   const auto n = static_cast<Eigen::Index>(order_.size());
-  return {Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(largest_)};
+  int largest = 0;
+  for (const Block& bl : blocks_) largest = std::max({largest, bl.back.end - bl.back.begin, bl.forward.end - bl.forward.begin});
+  return {Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(largest)};
 }
 
 void BlockChainSolver::Solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, Workspace& ws) const {
-  Eigen::VectorXd &work_ = ws.work, &z_ = ws.z, &block_ = ws.block;
-  const int n = static_cast<int>(order_.size()), blocks = static_cast<int>(size_.size());
-  for (int k = 0; k < n; ++k) work_(k) = b(order_[k]);
-  // Forward: y_i = b_i - A_{i,i-1} z_{i-1}, z_i = D_i^-1 y_i.
-  for (int i = 0; i < blocks; ++i) {
-    if (i > 0) {
-      const int o = start_[i], p = start_[i - 1];
-      for (const Entry& e : back_[i]) work_(o + e.row) -= e.value * z_(p + e.col);
-    }
-    z_.segment(start_[i], size_[i]).noalias() = d_inverse_[i] * work_.segment(start_[i], size_[i]);
+  double *y = ws.work.data(), *z = ws.z.data(), *g = ws.block.data();
+  const int n = static_cast<int>(order_.size()), count = static_cast<int>(blocks_.size());
+  for (int k = 0; k < n; ++k) y[k] = order_[k] >= 0 ? b(order_[k]) : 0.0;
+  // Forward: z_i = D_i^-1 b_i - W_i z_{i-1}; only the few entries of z_{i-1} that W_i takes
+  // chain the blocks.
+  for (int i = 0; i < count; ++i) {
+    const Block& bl = blocks_[i];
+    const int m = bl.back.end - bl.back.begin;
+    for (int k = 0; k < m; ++k) g[k] = z[columns_[bl.back.begin + k]];
+    Combine(bl.stride, nullptr, values_.data() + bl.d_inverse, bl.size, y + bl.start, values_.data() + bl.back.values, m, g,
+            z + bl.start);
   }
-  // Backward: x_i = z_i - D_i^-1 A_{i,i+1} x_{i+1} (x in work_).
-  work_.segment(start_[blocks - 1], size_[blocks - 1]) = z_.segment(start_[blocks - 1], size_[blocks - 1]);
-  for (int i = blocks - 2; i >= 0; --i) {
-    auto t = block_.head(size_[i]);
-    t.setZero();
-    const int next = start_[i + 1];
-    for (const Entry& e : back_[i + 1]) t(e.col) += e.value * work_(next + e.row);
-    work_.segment(start_[i], size_[i]) = z_.segment(start_[i], size_[i]);
-    work_.segment(start_[i], size_[i]).noalias() -= d_inverse_[i] * t;
+  // Backward: x_i = z_i - U_i x_{i+1} (x in y).
+  for (int i = count - 1; i >= 0; --i) {
+    const Block& bl = blocks_[i];
+    const int m = bl.forward.end - bl.forward.begin;
+    for (int k = 0; k < m; ++k) g[k] = y[columns_[bl.forward.begin + k]];
+    Combine(bl.stride, z + bl.start, nullptr, 0, nullptr, values_.data() + bl.forward.values, m, g, y + bl.start);
   }
-  for (int k = 0; k < n; ++k) x(order_[k]) = work_(k);
+  for (int k = 0; k < n; ++k)
+    if (order_[k] >= 0) x(order_[k]) = y[k];
 }
 
 int TrackWindow::CellOf(int dof) const {

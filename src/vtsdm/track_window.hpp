@@ -34,9 +34,13 @@ class BeamChainSolver {
 
 // The same for blocks of any size: a symmetric positive definite matrix whose unknowns fall into
 // consecutive blocks (here the track's fastener spans along the window), each coupled only to
-// its neighbours. Block L D L^T with dense blocks (11-17 unknowns on the slab track), L kept as
-// the sparse couplings A_{i,i-1} times D_{i-1}^-1 so that a solve costs two dense block
-// products per block and the few couplings between them.
+// its neighbours. Block L D L^T with dense blocks (11-17 unknowns on the slab track), solved as
+//   forward  z_i = D_i^-1 b_i - W_i z_{i-1},  W_i = D_i^-1 A_{i,i-1},
+//   backward x_i = z_i - U_i x_{i+1},          U_i = D_i^-1 A_{i,i+1},
+// with W_i and U_i kept on the few unknowns of the neighbour that A couples to block i (7 on the
+// slab track): only those chain one block to the next. The dense blocks lie in one array,
+// column-major, each block's rows padded to a multiple of 4 (also in the work vectors), so that
+// every product is a few vector multiply-adds per column.
 class BlockChainSolver {
  public:
   /// block_of[i]: the block of unknown i (0, 1, ...). False if a couples blocks that are not
@@ -51,15 +55,19 @@ class BlockChainSolver {
   void Solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, Workspace& w) const;
 
  private:
-  struct Entry {
-    int row, col;  // local: row in block i, column in block i - 1
-    double value;
+  struct Coupling {
+    std::size_t values = 0;  // offset of -W_i or -U_i in values_
+    int begin = 0, end = 0;  // its columns: their positions (in the neighbour) in columns_
   };
-  std::vector<int> order_;         // position in block order -> unknown
-  std::vector<int> start_, size_;  // each block's positions
-  std::vector<Eigen::MatrixXd> d_inverse_;      // D_i^-1
-  std::vector<std::vector<Entry>> back_;        // the nonzeros of A_{i,i-1} (a few dozen)
-  int largest_ = 0;
+  struct Block {
+    int start = 0, size = 0, stride = 0;  // position in the padded block order; stride: size rounded up to 4
+    std::size_t d_inverse = 0;            // offset of D_i^-1 in values_
+    Coupling back, forward;               // W_i (to block i - 1) and U_i (to block i + 1)
+  };
+  std::vector<int> order_;  // padded position -> unknown (-1: padding)
+  std::vector<Block> blocks_;
+  std::vector<double> values_;
+  std::vector<int> columns_;
 };
 
 class TrackWindow {
