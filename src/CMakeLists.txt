@@ -1,7 +1,7 @@
 # Modules, lowest layer first. Each links only the layers below it (docs/architecture.md).
 configure_file(core/version.cpp.in ${PROJECT_BINARY_DIR}/generated/version.cpp @ONLY)
 trackwave_module(core
-  SOURCES core/channel.cpp core/date.cpp core/memory.cpp core/names.cpp core/paths.cpp core/process.cpp ${PROJECT_BINARY_DIR}/generated/version.cpp)
+  SOURCES core/channel.cpp core/date.cpp core/memory.cpp core/names.cpp core/paths.cpp core/process.cpp core/trace.cpp ${PROJECT_BINARY_DIR}/generated/version.cpp)
 
 include(${PROJECT_SOURCE_DIR}/cmake/Embed.cmake)
 trackwave_embed(GLOB "${PROJECT_SOURCE_DIR}/src/io/profiles/*.toml" NAME_WE
@@ -59,8 +59,18 @@ endforeach()
 trackwave_embed(GLOB "${PROJECT_SOURCE_DIR}/db/[0-9][0-9][0-9]_*.sql"
   OUTPUT ${PROJECT_BINARY_DIR}/generated/schema_scripts.cpp HEADER trackwave/store/schema_scripts.hpp
   TYPE SchemaScript FUNCTION SchemaScripts NAMESPACE trackwave::store DELIM trackwave_sql)
+# The schema a new database is created with, derived from the scripts at build time
+# (src/store/schema_snapshot_main.cpp).
+add_executable(trackwave_schema_snapshot store/schema_snapshot_main.cpp ${PROJECT_BINARY_DIR}/generated/schema_scripts.cpp)
+target_include_directories(trackwave_schema_snapshot PRIVATE ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(trackwave_schema_snapshot PRIVATE SQLite::SQLite3)
+add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/generated/schema_snapshot.cpp
+  COMMAND trackwave_schema_snapshot ${PROJECT_BINARY_DIR}/generated/schema_snapshot.cpp
+  DEPENDS trackwave_schema_snapshot ${schema_scripts}
+  COMMENT "Deriving the schema snapshot from db/")
 trackwave_module(store
   SOURCES store/database.cpp store/sample_codec.cpp store/schema.cpp store/response.cpp store/merge.cpp store/alignment.cpp store/history.cpp ${PROJECT_BINARY_DIR}/generated/schema_scripts.cpp
+          ${PROJECT_BINARY_DIR}/generated/schema_snapshot.cpp
   DEPS trackwave::response trackwave::scoring trackwave::compare SQLiteCpp SQLite::SQLite3 nlohmann_json::nlohmann_json fmt::fmt)
 
 trackwave_module(app

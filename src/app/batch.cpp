@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
+#include "trackwave/core/trace.hpp"
 #include "trackwave/app/batch.hpp"
 
 #include <fcntl.h>
@@ -108,10 +109,16 @@ bool AlignToReference(store::Database& db, long long run_id, std::vector<std::st
   }
 }
 
+}  // namespace
+
+// The workers read, analyse and PSD the inbox's files in order, at most `jobs` files ahead of
+// the writer. Reading needs only the files and their profiles, so it starts as soon as the
+// pipeline exists (see InboxPrefetch); what follows reading waits for Begin(), which brings
+// the analysis plans and the hashes already stored, known once the database is open.
 class Pipeline {
  public:
-  Pipeline(const BatchOptions& options, std::vector<std::string> files, std::unordered_set<std::string> known)
-      : options_(options), files_(std::move(files)), known_(std::move(known)), slots_(files_.size()) {
+  Pipeline(const BatchOptions& options, std::vector<std::string> files)
+      : profile_(options.profile), profile_map_(options.profile_map), files_(std::move(files)), slots_(files_.size()) {
     // --jobs N is the number of cores the batch computes on: N files at once, or fewer files
     // (a short inbox) whose analyses share the N cores.
     const std::size_t cores = options.jobs > 0 ? static_cast<std::size_t>(options.jobs)
@@ -119,10 +126,23 @@ class Pipeline {
     jobs_ = std::max<std::size_t>(1, std::min(cores, files_.size()));
     share_ = std::max<std::size_t>(1, cores / jobs_);
     serial_ = cores == 1;
-    if (options_.analysis) {
-      plan_ = *options_.analysis;
-      plan_->options.threads = static_cast<int>(share_);
+  }
+
+  const std::vector<std::string>& files() const { return files_; }
+
+  // What the workers need after reading: given once, before the writer takes any file.
+  void Begin(const BatchOptions& options, std::unordered_set<std::string> known) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      options_ = &options;
+      known_ = std::move(known);
+      if (options.analysis) {
+        plan_ = *options.analysis;
+        plan_->options.threads = static_cast<int>(share_);
+      }
+      begun_ = true;
     }
+    begin_.notify_all();
   }
 
   void Start() {
@@ -162,6 +182,7 @@ class Pipeline {
       stop_ = true;
     }
     space_.notify_all();
+    begin_.notify_all();
     for (auto& t : workers_) t.join();
   }
 
@@ -197,8 +218,8 @@ class Pipeline {
   }
 
   io::ReaderProfile ProfileFor(const std::string& path) const {
-    if (options_.profile) return *options_.profile;
-    if (const auto* rule = MatchProfileRule(options_.profile_map, path)) return rule->profile;
+    if (profile_) return *profile_;
+    if (const auto* rule = MatchProfileRule(profile_map_, path)) return rule->profile;
     return RecogniseProfile(path);
   }
 
@@ -228,8 +249,14 @@ class Pipeline {
       // blobs here. With one, the writer encodes while this worker analyses.
       if (jobs_ > 1) prepared.encoded = store::EncodeRecord(prepared.record);
       run = std::make_shared<const PreparedRun>(std::move(prepared));
+      trace::Mark("file read");
       c.sha256 = run->provenance.source_sha256;
     });
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      begin_.wait(lock, [&] { return begun_ || stop_; });
+      if (!begun_) return;  // the batch stopped before the database was open
+    }
     if (!read || known_.count(c.sha256)) {
       c.known = read;
       Publish(index, std::move(c), true);
@@ -244,7 +271,8 @@ class Pipeline {
     std::exception_ptr psd_error;
     auto compute_psds = [&] {
       try {
-        psds = GeometryPsds(run->record, options_.psd);
+        psds = GeometryPsds(run->record, options_->psd);
+        trace::Mark("psds done");
       } catch (...) {
         psd_error = std::current_exception();
       }
@@ -253,8 +281,9 @@ class Pipeline {
     if (!serial_) psd_thread = std::thread(compute_psds);
     Guard(c, [&] {
       if (plan_) c.analysis = AnalyseRecord(run->record, *plan_);
-      if (plan_ && options_.response) c.response = ScoreRunResponse(run->record, *options_.response);
+      if (plan_ && options_->response) c.response = ScoreRunResponse(run->record, *options_->response);
     });
+    trace::Mark("analysis done");
     if (psd_thread.joinable()) psd_thread.join();
     else compute_psds();
     if (c.error.empty() && !c.fatal && psd_error) Guard(c, [&] { std::rethrow_exception(psd_error); });
@@ -284,10 +313,15 @@ class Pipeline {
     ready_.notify_all();
   }
 
-  const BatchOptions& options_;
-  std::optional<AnalysisPlan> plan_;
+  const std::optional<io::ReaderProfile> profile_;
+  const std::vector<ProfileRule> profile_map_;
   const std::vector<std::string> files_;
-  const std::unordered_set<std::string> known_;
+  // Set by Begin(), under mutex_; read by the workers after they have seen begun_.
+  const BatchOptions* options_ = nullptr;
+  std::optional<AnalysisPlan> plan_;
+  std::unordered_set<std::string> known_;
+  bool begun_ = false;
+  std::condition_variable begin_;
   std::size_t jobs_ = 1, share_ = 1;
   bool serial_ = false;  ///< --jobs 1: everything on one core, one step after the other
   std::mutex mutex_;
@@ -297,8 +331,6 @@ class Pipeline {
   bool stop_ = false;
   std::vector<std::thread> workers_;
 };
-
-}  // namespace
 
 int BatchSummary::Count(BatchStatus s) const {
   return static_cast<int>(std::count_if(files.begin(), files.end(), [s](const BatchFile& f) { return f.status == s; }));
@@ -342,9 +374,23 @@ std::vector<std::string> InboxFiles(const std::string& inbox) {
   return out;
 }
 
+InboxPrefetch::InboxPrefetch(const BatchOptions& options)
+    : started_(std::chrono::steady_clock::now()),
+      pipeline_(std::make_unique<Pipeline>(options, InboxFiles(options.inbox))) {
+  pipeline_->Start();
+}
+
+InboxPrefetch::~InboxPrefetch() = default;
+
 BatchSummary ProcessInbox(store::Database& db, const BatchOptions& options,
                           const std::function<void(std::size_t, std::size_t, const BatchFile&)>& progress) {
-  const auto t0 = std::chrono::steady_clock::now();
+  InboxPrefetch prefetch(options);
+  return ProcessInbox(db, options, prefetch, progress);
+}
+
+BatchSummary ProcessInbox(store::Database& db, const BatchOptions& options, InboxPrefetch& prefetch,
+                          const std::function<void(std::size_t, std::size_t, const BatchFile&)>& progress) {
+  const auto t0 = prefetch.started_;
   std::error_code ec;
   std::vector<std::string> dirs{options.done, options.quarantine};
   if (options.report_dir) dirs.push_back(*options.report_dir);
@@ -354,10 +400,10 @@ BatchSummary ProcessInbox(store::Database& db, const BatchOptions& options,
   }
   // A commit must be on disk before its file is moved out of the inbox.
   db.RequireDurableCommits();
-  const auto files = InboxFiles(options.inbox);
+  Pipeline& pipeline = *prefetch.pipeline_;
+  const auto& files = pipeline.files();
   const auto hashes = db.RunHashes();
-  Pipeline pipeline(options, files, std::unordered_set<std::string>(hashes.begin(), hashes.end()));
-  pipeline.Start();
+  pipeline.Begin(options, std::unordered_set<std::string>(hashes.begin(), hashes.end()));
 
   BatchSummary summary;
   for (std::size_t k = 0; k < files.size(); ++k) {
@@ -373,9 +419,11 @@ BatchSummary ProcessInbox(store::Database& db, const BatchOptions& options,
         auto stored = c.known ? IngestOutcome{db.FindRunByHash(c.sha256).value_or(0), true, std::nullopt}
                               : StorePreparedRun(db, *c.run);
         c.run.reset();
+        trace::Mark("run stored");
         out.run_id = stored.run_id;
         const bool aligned = !stored.duplicate && AlignToReference(db, stored.run_id, &out.notes);
         Computed rest = pipeline.Take(k);
+        trace::Mark("results taken");
         taken = true;
         if (rest.fatal) std::rethrow_exception(rest.fatal);
         if (!rest.error.empty()) throw InputError(rest.error);  // rolls the run back
@@ -404,7 +452,9 @@ BatchSummary ProcessInbox(store::Database& db, const BatchOptions& options,
           }
           StorePsds(db, stored.run_id, c.psds);
         }
+        trace::Mark("results stored");
         tx.Commit();
+        trace::Mark("committed");
       } catch (const std::exception& e) {
         if (!IsFileError(e)) throw;  // the database failed: the file stays in the inbox
         if (!taken) pipeline.Take(k);
@@ -434,6 +484,7 @@ BatchSummary ProcessInbox(store::Database& db, const BatchOptions& options,
       }
       MoveInto(c.path, options.done);
     }
+    trace::Mark("file moved");
     if (progress) progress(k, files.size(), out);
     summary.files.push_back(out);
   }

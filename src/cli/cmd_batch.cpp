@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "common.hpp"
+#include "trackwave/core/trace.hpp"
 #include "trackwave/app/batch.hpp"
 #include "trackwave/app/lock.hpp"
 #include "trackwave/core/error.hpp"
@@ -84,7 +85,10 @@ int RunBatch(const std::vector<std::string>& args, Context& ctx) {
     return 3;
   }
 
-  store::Database db(db_path); 
+  // The files are read while the database opens and the plans are made.
+  app::InboxPrefetch prefetch(options);
+  store::Database db(db_path);
+  trace::Mark("database open");
   if (vm.count("vehicle")) {
     // Response scoring; table scoring too when a table is given.
     auto req = request;
@@ -99,7 +103,8 @@ int RunBatch(const std::vector<std::string>& args, Context& ctx) {
     ctx.Info("trackwave: no threshold table given or stored: runs are stored without an analysis (give --thresholds F)");
   }
 
-  const auto summary = app::ProcessInbox(db, options, [&](std::size_t k, std::size_t n, const app::BatchFile& f) {
+  trace::Mark("plan made");
+  const auto summary = app::ProcessInbox(db, options, prefetch, [&](std::size_t k, std::size_t n, const app::BatchFile& f) {
     ctx.Progress(fmt::format("[{}/{}] {}", k + 1, n, fs::path(f.file).filename().string()));
     if (f.status == app::BatchStatus::kQuarantined) {
       ctx.ProgressDone();

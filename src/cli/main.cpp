@@ -7,6 +7,7 @@
 #include <map>
 
 #include "common.hpp"
+#include "trackwave/core/trace.hpp"
 #include "trackwave/core/error.hpp"
 #include "trackwave/core/process.hpp"
 #include "trackwave/core/version.hpp"
@@ -59,6 +60,7 @@ void PrintUsage(std::ostream& os) {
 int main(int argc, char** argv) {
   using namespace trackwave;
   TuneMallocOrReexec(argv);
+  trace::Mark("main");
   if (argc < 2) {
     PrintUsage(std::cerr);
     return 2;
@@ -82,7 +84,9 @@ int main(int argc, char** argv) {
   ctx.stderr_is_terminal = isatty(STDERR_FILENO) != 0;
   std::vector<std::string> args(argv + 2, argv + argc);
   try {
-    return it->second.fn(args, ctx);
+    const int status = it->second.fn(args, ctx);
+    trace::Mark("command returned");
+    return status;
   } catch (const cli::HelpShown&) {
     return 0;
   } catch (const cli::UsageError& e) {

@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
+#include "trackwave/core/trace.hpp"
 #include "trackwave/store/database.hpp"
 #include "trackwave/store/sample_codec.hpp"
 
@@ -126,10 +127,15 @@ Database::Database(const std::string& path, OpenMode mode) : path_(path) {
     CheckSchemaForReading();
     return;
   }
+  trace::Mark("database opened");
   Migrate();
+  trace::Mark("database migrated");
 }
 
-Database::~Database() = default;
+Database::~Database() {
+  db_.reset();
+  trace::Mark("database closed");
+}
 
 void Database::RequireDurableCommits() { db_->exec("PRAGMA synchronous = FULL"); }
 

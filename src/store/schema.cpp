@@ -118,49 +118,64 @@ void RequireSchema(SQLite::Database& db, const std::string& path, const std::vec
                                    path, DescribeScripts(missing)));
 }
 
-void MigrateSchema(SQLite::Database& db, const std::string& path, const std::vector<SchemaScript>& scripts) {
+void MigrateSchema(SQLite::Database& db, const std::string& path, const std::vector<SchemaScript>& scripts,
+                   const std::string* snapshot) {
   const std::set<int> known = ScriptNumbers(scripts);
   {  // fast path, without the write lock: every known script applied, none unknown
     const auto [applied, user_version] = ReadApplied(db, path);
     RefuseNewerSchema(path, applied, user_version, scripts);
     if (applied == known) return;
   }
-  // Every step runs under the write lock (BEGIN IMMEDIATE) and re-reads there: two processes
-  // opening a database at once apply nothing twice.
-  Guarded(path, "recording the applied schema scripts", [&] {
+  // One transaction under the write lock (BEGIN IMMEDIATE), re-reading there: two processes
+  // opening a database at once apply nothing twice, and a script that fails leaves the database
+  // as it was, with none of the missing scripts applied. (One commit, not one per script: on a
+  // new database that is most of the cost of creating it.)
+  std::string current = "recording the applied schema scripts";
+  try {
     SQLite::Transaction tx(db, SQLite::TransactionBehavior::IMMEDIATE);
     const std::set<int> applied = AppliedScriptNumbers(db, "main");  // from user_version if there is no table
     RefuseNewerSchema(path, applied, UserVersion(db, "main"), scripts);
     db.exec(kCreateMigrations);
-    SQLite::Statement ins(db, "INSERT OR IGNORE INTO schema_migrations (number, name) VALUES (?, ?)");
+    SQLite::Statement ins(db, "INSERT OR IGNORE INTO schema_migrations (number, name, applied_at, tool_version) "
+                              "VALUES (?, ?, ?, ?)");
     for (int n : applied) {
       const SchemaScript* s = FindScript(scripts, n);
       ins.bind(1, n);
       ins.bind(2, s ? s->name : fmt::format("{:03d}", n));
+      ins.bind(3);
+      ins.bind(4);
       ins.exec();
       ins.reset();
     }
-    tx.commit();
-  });
-  for (int n : known) {
-    const SchemaScript& script = *FindScript(scripts, n);
-    try {
-      SQLite::Transaction tx(db, SQLite::TransactionBehavior::IMMEDIATE);
-      if (AppliedScriptNumbers(db, "main").count(n)) continue;  // applied before, or by another process meanwhile
-      db.exec(script.sql);
-      SQLite::Statement ins(db, "INSERT INTO schema_migrations (number, name, applied_at, tool_version) VALUES (?,?,?,?)");
+    int newest = UserVersion(db, "main");
+    const std::string now = UtcNowIso8601();
+    // Empty but for schema_migrations: a new database.
+    const bool fresh = snapshot && applied.empty() && newest == 0 &&
+                       db.execAndGet("SELECT count(*) FROM sqlite_master WHERE name <> 'schema_migrations'").getInt() == 0;
+    if (fresh) {
+      current = "creating the schema";
+      db.exec(*snapshot);
+    }
+    for (int n : known) {
+      if (applied.count(n)) continue;
+      const SchemaScript& script = *FindScript(scripts, n);
+      current = "applying " + script.name;
+      if (!fresh) db.exec(script.sql);
       ins.bind(1, n);
       ins.bind(2, script.name);
-      ins.bind(3, UtcNowIso8601());
+      ins.bind(3, now);
       ins.bind(4, Version());
       ins.exec();
-      // user_version: the newest script applied, for tools that read only it (and for trackwave
-      // builds from before schema_migrations, which refuse a user_version above their count).
-      db.exec(fmt::format("PRAGMA user_version = {}", std::max(n, UserVersion(db, "main"))));
-      tx.commit();
-    } catch (const SQLite::Exception& e) {
-      ThrowStorageError(path, "applying " + script.name, e);
+      ins.reset();
+      newest = std::max(newest, n);
     }
+    // user_version: the newest script applied, for tools that read only it (and for trackwave
+    // builds from before schema_migrations, which refuse a user_version above their count).
+    db.exec(fmt::format("PRAGMA user_version = {}", newest));
+    current = "committing the schema upgrade";
+    tx.commit();
+  } catch (const SQLite::Exception& e) {
+    ThrowStorageError(path, current, e);
   }
 }
 
@@ -180,6 +195,6 @@ int Database::SchemaVersion() const {
 
 void Database::CheckSchemaForReading() const { detail::RequireSchema(*db_, path_, SchemaScripts()); }
 
-void Database::Migrate() { detail::MigrateSchema(*db_, path_, SchemaScripts()); }
+void Database::Migrate() { detail::MigrateSchema(*db_, path_, SchemaScripts(), &detail::SchemaSnapshot()); }
 
 }  // namespace trackwave::store

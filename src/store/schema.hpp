@@ -34,7 +34,15 @@ void RefuseNewerSchema(const std::string& path, const std::set<int>& applied, in
 /// Brings the main schema of `db` to `scripts`: records the scripts of a database from before
 /// schema_migrations, refuses a newer schema (RefuseNewerSchema), then applies every missing
 /// script in number order, one IMMEDIATE transaction each. StorageError names `path`.
-void MigrateSchema(SQLite::Database& db, const std::string& path, const std::vector<SchemaScript>& scripts);
+/// Every CREATE statement of the schema that `SchemaScripts()` build, in one script: derived
+/// from them at build time (src/store/schema_snapshot_main.cpp).
+const std::string& SchemaSnapshot();
+
+/// Applies the scripts missing from the database, in number order, in one transaction. A new
+/// database (no tables, user_version 0) is created from `snapshot` instead when one is given:
+/// the same schema in one step (the scripts then all count as applied).
+void MigrateSchema(SQLite::Database& db, const std::string& path, const std::vector<SchemaScript>& scripts,
+                   const std::string* snapshot = nullptr);
 
 /// Throws StorageError naming `path` unless exactly `scripts` are applied (readers need that).
 void RequireSchema(SQLite::Database& db, const std::string& path, const std::vector<SchemaScript>& scripts);

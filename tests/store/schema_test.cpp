@@ -165,6 +165,45 @@ TEST_F(Schema, ReadersNeedEveryScript) {
   EXPECT_NO_THROW(detail::RequireSchema(db, path_, Scripts({1, 2, 4})));
 }
 
+// A new database is created from the build-time snapshot in one step; it must be the very schema
+// the scripts build one by one (every table, index, view and trigger with its SQL, every script
+// recorded, the same user_version), and a failing script must leave nothing.
+TEST_F(Schema, SnapshotOfANewDatabaseIsTheScriptsSchema) {
+  const std::string by_scripts = path_ + ".scripts.db";
+  for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(by_scripts + suffix);
+  {
+    SQLite::Database raw(by_scripts, SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE);
+    detail::MigrateSchema(raw, by_scripts, SchemaScripts());  // no snapshot: script by script
+  }
+  { Database db(path_); }
+  auto dump = [](const std::string& path) {
+    SQLite::Database db(path, SQLite::OPEN_READONLY);
+    std::vector<std::string> rows;
+    SQLite::Statement q(db, "SELECT type || ' ' || name || ' ' || tbl_name || ': ' || coalesce(sql, '') FROM "
+                            "sqlite_master ORDER BY type, name");
+    while (q.executeStep()) rows.push_back(q.getColumn(0).getString());
+    SQLite::Statement m(db, "SELECT number || ' ' || name FROM schema_migrations ORDER BY number");
+    while (m.executeStep()) rows.push_back("script " + m.getColumn(0).getString());
+    rows.push_back("user_version " + db.execAndGet("PRAGMA user_version").getString());
+    return rows;
+  };
+  const auto expected = dump(by_scripts), got = dump(path_);
+  EXPECT_GT(expected.size(), 30u);
+  EXPECT_EQ(got, expected);
+  EXPECT_EQ(Applied(), detail::KnownScriptNumbers());
+  for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(by_scripts + suffix);
+
+  // A snapshot that fails half-way leaves the new database empty, with no script recorded.
+  Remove();
+  {
+    auto raw = Open();
+    const std::string broken = "CREATE TABLE a (x);\nCREATE TABLE b (;";
+    EXPECT_THROW(detail::MigrateSchema(raw, path_, Scripts({1, 2}), &broken), StorageError);
+  }
+  EXPECT_TRUE(Applied().empty());
+  EXPECT_EQ(Open().execAndGet("SELECT count(*) FROM sqlite_master").getInt(), 0);
+}
+
 TEST_F(Schema, NumberUsedTwiceIsALogicError) {
   auto scripts = Scripts({1, 2});
   scripts.push_back({"002_other.sql", "CREATE TABLE other (x);"});

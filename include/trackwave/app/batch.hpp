@@ -9,7 +9,9 @@
 /// directory with NAME.reason.txt beside it, and nothing of it is stored. The caller holds the
 /// database's BatchLock (app/lock.hpp).
 #include <array>
+#include <chrono>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -63,10 +65,34 @@ struct BatchSummary {
 /// sender writes to a dot-name and renames when complete). Throws InputError if unreadable.
 std::vector<std::string> InboxFiles(const std::string& inbox);
 
+class Pipeline;
+
+/// Starts reading the inbox's files (in the background, on `options.jobs` cores) before the
+/// database is open: the caller opens it and makes the plans meanwhile, then hands this to
+/// ProcessInbox with the same inbox. Needs only inbox, profile, profile_map and jobs of
+/// `options`; reads nothing but the inbox's files, so it must start only once the batch holds
+/// the database's lock. Destroying it unused stops the reading.
+class InboxPrefetch {
+ public:
+  explicit InboxPrefetch(const BatchOptions& options);
+  ~InboxPrefetch();
+  InboxPrefetch(const InboxPrefetch&) = delete;
+  InboxPrefetch& operator=(const InboxPrefetch&) = delete;
+
+ private:
+  friend BatchSummary ProcessInbox(store::Database&, const BatchOptions&, InboxPrefetch&,
+                                   const std::function<void(std::size_t, std::size_t, const BatchFile&)>&);
+  std::chrono::steady_clock::time_point started_;
+  std::unique_ptr<Pipeline> pipeline_;
+};
+
 /// Processes every inbox file. `progress(k, n, file)` is called on the calling thread as
 /// each file is finished. Throws StorageError when the database fails (the file being stored
 /// stays in the inbox, nothing of it stored; the next batch takes it again).
 BatchSummary ProcessInbox(store::Database& db, const BatchOptions& options,
+                          const std::function<void(std::size_t, std::size_t, const BatchFile&)>& progress = {});
+/// The same, for files whose reading `prefetch` started (made from the same options).
+BatchSummary ProcessInbox(store::Database& db, const BatchOptions& options, InboxPrefetch& prefetch,
                           const std::function<void(std::size_t, std::size_t, const BatchFile&)>& progress = {});
 
 }  // namespace trackwave::app

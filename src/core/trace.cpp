@@ -1,0 +1,30 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "trackwave/core/trace.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+namespace trackwave::trace {
+namespace {
+
+// Initialised when the program is loaded, before main: the origin of the marks.
+const auto kLoaded = std::chrono::steady_clock::now();
+const bool kEnabled = [] {
+  const char* v = std::getenv("TRACKWAVE_TRACE");
+  return v && *v && std::strcmp(v, "0") != 0;
+}();
+
+}  // namespace
+
+bool Enabled() { return kEnabled; }
+
+void Mark(std::string_view what) {
+  if (!kEnabled) return;
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - kLoaded).count();
+  // One fprintf per mark: stdio locks the stream, so lines from threads do not interleave.
+  std::fprintf(stderr, "trace %9.3f ms  %.*s\n", ms, static_cast<int>(what.size()), what.data());
+}
+
+}  // namespace trackwave::trace
