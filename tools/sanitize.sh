@@ -15,7 +15,5 @@ cmake --build "$build" -j "$(nproc)"
 # Leaks are reported too; a sanitizer report aborts the process, so the test fails.
 export ASAN_OPTIONS="halt_on_error=1:abort_on_error=1:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
-# glibc's malloc tunables mean nothing under ASan's allocator: no re-exec for them.
-export TRACKWAVE_NO_MALLOC_TUNING=1
 # The instrumented build runs 2-4 times slower: a longer per-test limit than tools/test.sh.
 ctest --test-dir "$build" --output-on-failure -j "$(nproc)" --timeout 1500 "$@"

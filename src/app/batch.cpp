@@ -450,6 +450,7 @@ BatchSummary ProcessInbox(store::Database& db, const BatchOptions& options, Inbo
                 if (f.severity >= 1 && f.severity <= 3) out.findings[static_cast<std::size_t>(f.severity)]++;
             }
           }
+          trace::Mark("analysis stored");
           StorePsds(db, stored.run_id, c.psds);
         }
         trace::Mark("results stored");

@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
+#include "trackwave/core/trace.hpp"
 #include "trackwave/app/ingest.hpp"
 
 #include <fmt/format.h>
@@ -51,8 +52,9 @@ PreparedRun PrepareRun(const std::string& path, const io::ReaderProfile& profile
                        std::string sha256, unsigned parse_threads) {
   // The parse hashes the bytes as it reads them: the file is read once.
   PreparedRun out;
-  out.record = io::BuildRecord(io::ParseFile(path, profile, parse_threads, sha256.empty() ? &sha256 : nullptr),
-                               profile.repair);
+  io::RawTable table = io::ParseFile(path, profile, parse_threads, sha256.empty() ? &sha256 : nullptr);
+  trace::Mark("file parsed");
+  out.record = io::BuildRecord(std::move(table), profile.repair);
   TrackRecord& rec = out.record;
   for (const auto& [key, value] : overrides) rec.metadata[key] = value;
   // The run's date: given (--date), the file's own, or from the file name by the profile.

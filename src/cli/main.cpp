@@ -9,7 +9,6 @@
 #include "common.hpp"
 #include "trackwave/core/trace.hpp"
 #include "trackwave/core/error.hpp"
-#include "trackwave/core/process.hpp"
 #include "trackwave/core/version.hpp"
 
 namespace {
@@ -59,7 +58,6 @@ void PrintUsage(std::ostream& os) {
 
 int main(int argc, char** argv) {
   using namespace trackwave;
-  TuneMallocOrReexec(argv);
   trace::Mark("main");
   if (argc < 2) {
     PrintUsage(std::cerr);

@@ -7,7 +7,6 @@
 #include <iostream>
 
 #include "pipeline.hpp"
-#include "trackwave/core/process.hpp"
 #include "trackwave/dsp/bandpass.hpp"
 
 namespace {
@@ -46,7 +45,6 @@ BENCHMARK(BM_Pipeline)->Unit(benchmark::kMillisecond);
 }  // namespace
 
 int main(int argc, char** argv) {
-  trackwave::TuneMallocOrReexec(argv);  // measure the parser as the trackwave CLI runs it
   std::string file = "build/bench/line_100km.csv";
   for (int i = 1; i + 1 < argc; ++i)
     if (std::strcmp(argv[i], "--file") == 0) file = argv[i + 1];

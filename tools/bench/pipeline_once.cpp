@@ -12,7 +12,6 @@
 #include <iostream>
 
 #include "pipeline.hpp"
-#include "trackwave/core/process.hpp"
 
 namespace {
 // Resident set now (not the peak), from /proc/self/statm, in MiB.
@@ -32,7 +31,6 @@ double PeakMib() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  trackwave::TuneMallocOrReexec(argv);  // as the trackwave CLI does
   const bool stages = argc == 3 && std::strcmp(argv[2], "--stages") == 0;
   if (argc != 2 && !stages) {
     std::cerr << "usage: pipeline_once FILE [--stages]\n";
