@@ -103,7 +103,7 @@ int RunThresholds(const std::vector<std::string>& args, Context& ctx) {
       "round-mm", po::value<double>()->default_value(1.0), "rounding step [mm]")(
       "db", po::value<std::string>(), "store the tables in this database for analyze")(
       "monotone", po::bool_switch(), "also a conservative table whose amplitude never increases with speed (stored by --db)")(
-      "full-sweep", po::bool_switch(), "paper protocol: simulate every grid point (default: those that can hold the peak)")(
+      "full-sweep", po::bool_switch(), "paper protocol: simulate every grid point and every amplitude (default: those that can change the table)")(
       "format", po::value<std::string>()->default_value("json"), "output: json, csv or markdown");
   auto vm = ParseArgs(spec, args, opts, nullptr, ctx);
   const auto format = CheckFormat(vm["format"].as<std::string>(), {"json", "csv", "markdown"});
@@ -122,7 +122,7 @@ int RunThresholds(const std::vector<std::string>& args, Context& ctx) {
   o.rounding = rounding == "floor" ? vtsdm::Rounding::kFloor : vtsdm::Rounding::kNearest;
   o.round_step_m = MmToM(vm["round-mm"].as<double>());
   const bool monotone = vm["monotone"].as<bool>();
-  if (vm["full-sweep"].as<bool>()) o.prune_fraction = 0;
+  if (vm["full-sweep"].as<bool>()) o.prune_fraction = o.amplitude_tolerance = 0;
   const TrackChoice track = ApplyTrack(vm["track"].as<std::string>(), o.simulation);
   std::string track_label = track.label;
   if (o.protocol == vtsdm::Protocol::kSteady) track_label = "rigid (steady protocol)";
@@ -147,6 +147,7 @@ int RunThresholds(const std::vector<std::string>& args, Context& ctx) {
                        {"round_mm", vm["round-mm"].as<double>()}, {"track", track_label}, {"waves", o.waves},
                        {"direction", vm["direction"].as<std::string>()},
                        {"dt_s", o.simulation.newmark.dt_s}, {"prune_fraction", o.prune_fraction},
+                       {"transient_bound", o.transient_bound}, {"amplitude_tolerance", o.amplitude_tolerance},
                        {"refine_evaluations", o.refine_evaluations}, {"monotone", monotone}};
   if (vm.count("db")) {
     store::Database db(vm["db"].as<std::string>());

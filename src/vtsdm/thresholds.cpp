@@ -5,11 +5,11 @@
 
 #include <algorithm>
 #include <array>
-#include <limits>
-#include <atomic>
+#include <condition_variable>
 #include <cmath>
 #include <exception>
 #include <functional>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <thread>
@@ -21,27 +21,65 @@ namespace trackwave::vtsdm {
 
 namespace {
 
-// Runs jobs 0..n-1 on a pool; the first exception is rethrown after all threads stop.
-void ParallelFor(std::size_t n, int threads, const std::function<void(std::size_t)>& job) {
-  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-  const unsigned t = static_cast<unsigned>(std::min<std::size_t>(n, threads > 0 ? static_cast<unsigned>(threads) : hw));
-  std::atomic<std::size_t> next{0};
-  std::vector<std::exception_ptr> errors(std::max(1u, t));
-  auto worker = [&](unsigned w) {
-    try {
-      for (std::size_t i = next++; i < n; i = next++) job(i);
-    } catch (...) {
-      errors[w] = std::current_exception();
-      next = n;
-    }
+// Worker threads over a queue of jobs, highest priority first (in order of addition among
+// equals); a job may add jobs. Run returns when no job is queued or running, and rethrows the
+// first exception (the jobs not yet started are then dropped).
+class JobPool {
+ public:
+  void Add(double priority, std::function<void()> job) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    queue_.push_back({priority, added_++, std::move(job)});
+    std::push_heap(queue_.begin(), queue_.end(), Later);
+    wake_.notify_one();
+  }
+  void Run(int threads) {
+    const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+    const unsigned t = threads > 0 ? static_cast<unsigned>(threads) : hw;
+    std::vector<std::thread> pool;
+    for (unsigned w = 1; w < t; ++w) pool.emplace_back([this] { Work(); });
+    Work();
+    for (auto& th : pool) th.join();
+    if (error_) std::rethrow_exception(error_);
+  }
+
+ private:
+  struct Entry {
+    double priority;
+    std::size_t order;
+    std::function<void()> job;
   };
-  std::vector<std::thread> pool;
-  for (unsigned w = 1; w < t; ++w) pool.emplace_back(worker, w);
-  worker(0);
-  for (auto& th : pool) th.join();
-  for (const auto& e : errors)
-    if (e) std::rethrow_exception(e);
-}
+  static bool Later(const Entry& a, const Entry& b) {
+    return a.priority < b.priority || (a.priority == b.priority && a.order > b.order);
+  }
+  void Work() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    for (;;) {
+      wake_.wait(lock, [this] { return error_ || !queue_.empty() || running_ == 0; });
+      if (error_ || queue_.empty()) break;  // an error, or nothing queued and nothing running
+      std::pop_heap(queue_.begin(), queue_.end(), Later);
+      auto job = std::move(queue_.back().job);
+      queue_.pop_back();
+      ++running_;
+      lock.unlock();
+      std::exception_ptr failed;
+      try {
+        job();
+      } catch (...) {
+        failed = std::current_exception();
+      }
+      lock.lock();
+      --running_;
+      if (failed && !error_) error_ = failed;
+      if (error_ || (queue_.empty() && running_ == 0)) wake_.notify_all();
+    }
+  }
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::vector<Entry> queue_;
+  std::size_t added_ = 0;
+  int running_ = 0;
+  std::exception_ptr error_;
+};
 
 }  // namespace
 
@@ -106,14 +144,18 @@ ThresholdResult ComputeThresholds(const VehicleParameters& vehicle, const Thresh
   if (auto why = o.Validate(); !why.empty()) throw ConfigError("thresholds: " + why);
   ThresholdResult result;
   result.vehicle = vehicle.name;
-  std::vector<std::string> warnings;
-  std::mutex mutex;  // warnings and progress
-  std::size_t done = 0, planned = 0;
-  auto progress = [&](std::size_t more_planned) {
-    std::lock_guard<std::mutex> lock(mutex);
+  const std::size_t nl = o.wavelengths_m.size(), ns = o.speeds_ms.size(), na = o.amplitudes_m.size();
+  const bool paper = o.protocol == Protocol::kPaper;
+  // Every decision below is taken under this lock from the results of one speed, once a batch
+  // of its runs is complete: the table does not depend on the order the runs finish in.
+  std::mutex mutex;
+  std::vector<std::vector<std::string>> run_warnings(ns), row_warnings(ns);
+  std::size_t done = 0;
+  std::ptrdiff_t planned = 0;
+  auto report = [&](std::ptrdiff_t more_planned, bool one_done) {  // called under the lock
     planned += more_planned;
-    if (more_planned == 0) ++done;
-    if (o.on_progress) o.on_progress(done, planned);
+    done += one_done;
+    if (o.on_progress) o.on_progress(done, static_cast<std::size_t>(std::max<std::ptrdiff_t>(planned, 0)));
   };
 
   auto steady = [&](double speed, double wavelength) {
@@ -122,14 +164,15 @@ ThresholdResult ComputeThresholds(const VehicleParameters& vehicle, const Thresh
   };
   // The flexible track's windows do not depend on the speed: factorised once for every run.
   std::shared_ptr<const PreparedTrack> track;
-  if (o.protocol == Protocol::kPaper && o.simulation.flexible_track && !o.simulation.prepared_track) {
+  if (paper && o.simulation.flexible_track && !o.simulation.prepared_track) {
     if (auto why = o.simulation.track.Validate(); !why.empty()) throw ConfigError("thresholds: track: " + why);
     track = PrepareTrack(o.simulation.track, o.simulation.newmark);
   }
-  // The protocol's a_max; NaN when the run did not converge (never used for a row).
-  auto a_max = [&](double speed, double wavelength, double amplitude) {
+  // The protocol's a_max (outside the lock); NaN when the run did not converge (never used).
+  auto a_max = [&](std::size_t s, double wavelength, double amplitude) {
+    const double speed = o.speeds_ms[s];
     double value = 0;
-    if (o.protocol == Protocol::kSteady) {
+    if (!paper) {
       value = amplitude * steady(speed, wavelength);
     } else {
       SimulationOptions so = o.simulation;
@@ -141,98 +184,124 @@ ThresholdResult ComputeThresholds(const VehicleParameters& vehicle, const Thresh
       value = r.max_carbody_acc_ms2;
       if (r.status != "ok") {
         std::lock_guard<std::mutex> lock(mutex);
-        warnings.push_back(fmt::format("{:.0f} km/h, {:g} m, {:g} mm: {}; this run is not used", units::MsToKmh(speed),
-                                       wavelength, units::MToMm(amplitude), r.message));
+        run_warnings[s].push_back(fmt::format("{:.0f} km/h, {:g} m, {:g} mm: {}; this run is not used",
+                                              units::MsToKmh(speed), wavelength, units::MToMm(amplitude), r.message));
         value = std::nan("");
       }
     }
-    progress(0);
     return value;
   };
+  // Run lengths [s] for the pool's order: the sweeps first (the rest waits for them), then the
+  // refinements (a chain of runs each), then the amplitude runs; the longest first within each.
+  JobPool pool;
+  auto duration = [&](std::size_t s, double wavelength) { return o.waves * wavelength / o.speeds_ms[s]; };
+  constexpr double kSweep = 3e6, kRefine = 2e6, kAmplitude = 1e6;
 
-  // 1. Wavelength sweep at the fixed amplitude. The steady response of every point first (cheap);
-  //    with the paper protocol, only the points that can hold the peak are simulated.
-  const std::size_t nl = o.wavelengths_m.size(), ns = o.speeds_ms.size();
+  // 1. The steady response of every grid point first (cheap).
   result.sweep.resize(ns * nl);
+  result.rows.resize(ns);
+  std::vector<std::size_t> steady_peak(ns, 0);
   for (std::size_t s = 0; s < ns; ++s) {
-    double peak = 0;
     for (std::size_t i = 0; i < nl; ++i) {
       auto& p = result.sweep[s * nl + i];
       p = {o.speeds_ms[s], o.wavelengths_m[i], std::nan(""), o.sweep_amplitude_m * steady(o.speeds_ms[s], o.wavelengths_m[i]),
-           true, true};
-      peak = std::max(peak, p.steady_a_max_ms2);
+           false, true};
+      if (p.steady_a_max_ms2 > result.sweep[s * nl + steady_peak[s]].steady_a_max_ms2) steady_peak[s] = i;
     }
-    if (o.protocol == Protocol::kPaper && o.prune_fraction > 0) {
-      std::vector<bool> keep(nl, false);
-      for (std::size_t i = 0; i < nl; ++i)
-        if (result.sweep[s * nl + i].steady_a_max_ms2 >= o.prune_fraction * peak)
-          for (std::size_t k = i > 0 ? i - 1 : 0; k <= std::min(nl - 1, i + 1); ++k) keep[k] = true;
-      for (std::size_t i = 0; i < nl; ++i) result.sweep[s * nl + i].simulated = keep[i];
-    }
+    result.rows[s].speed_ms = o.speeds_ms[s];
   }
-  std::vector<std::size_t> jobs;
-  for (std::size_t i = 0; i < result.sweep.size(); ++i)
-    if (result.sweep[i].simulated) jobs.push_back(i);
-  // Longest runs first, so that the pool does not wait for one at the end.
-  std::sort(jobs.begin(), jobs.end(), [&](std::size_t a, std::size_t b) {
-    return result.sweep[a].wavelength_m / result.sweep[a].speed_ms > result.sweep[b].wavelength_m / result.sweep[b].speed_ms;
-  });
-  const std::size_t na = o.amplitudes_m.size();
-  progress(jobs.size() + ns * na + ns * static_cast<std::size_t>(o.refine_evaluations));
-  ParallelFor(jobs.size(), o.threads, [&](std::size_t j) {
-    auto& p = result.sweep[jobs[j]];
-    p.a_max_ms2 = a_max(p.speed_ms, p.wavelength_m, o.sweep_amplitude_m);
-    p.converged = !std::isnan(p.a_max_ms2);
-  });
+  const bool prune = paper && o.prune_fraction > 0;
+  const bool amplitude_shortcut = paper && o.amplitude_tolerance > 0 && na > 2;
+  std::vector<int> in_flight(ns, 0);  // runs of the speed's current batch not finished
+  std::vector<std::size_t> first_amplitudes;
+  {
+    const auto [lo, hi] = std::minmax_element(o.amplitudes_m.begin(), o.amplitudes_m.end());
+    for (std::size_t k = 0; k < na; ++k)
+      if (!amplitude_shortcut || o.amplitudes_m[k] == *lo || o.amplitudes_m[k] == *hi ||
+          std::abs(o.amplitudes_m[k] - o.sweep_amplitude_m) < 1e-12)
+        first_amplitudes.push_back(k);
+  }
 
-  // 2. Sensitive wavelength per speed (argmax over the converged runs), refined between the grid
-  //    points around it.
-  result.rows.resize(ns);
-  std::vector<std::size_t> best_index(ns);
-  for (std::size_t s = 0; s < ns; ++s) {
-    std::size_t best = nl;
-    for (std::size_t i = 0; i < nl; ++i) {
-      const auto& p = result.sweep[s * nl + i];
-      if (p.simulated && p.converged && (best == nl || p.a_max_ms2 > result.sweep[s * nl + best].a_max_ms2)) best = i;
+  // 4. The amplitude sweep at the (grid) sensitive wavelength, run by run; the sweep amplitude's
+  //    run is reused. With the shortcut: the smallest and largest amplitudes first, the others
+  //    only if those do not settle the rounded management amplitude (ThresholdOptions).
+  std::function<void(std::size_t, const std::vector<std::size_t>&, bool)> queue_amplitudes;
+  auto amplitudes_settled = [&](std::size_t s) {
+    const auto& row = result.rows[s];
+    double lo = std::numeric_limits<double>::infinity(), hi = 0;
+    for (auto [amp, a] : row.amplitude_sweep) {
+      if (std::isnan(a)) continue;
+      lo = std::min(lo, a / amp);
+      hi = std::max(hi, a / amp);
     }
-    if (best == nl)
-      throw NumericalError(fmt::format("{:.0f} km/h: no run of the wavelength sweep converged",
-                                       units::MsToKmh(o.speeds_ms[s])));
-    best_index[s] = best;
+    if (!(lo > 0) || (hi - lo) > o.amplitude_tolerance * hi) return false;
+    return RoundAmplitude(o.allowable_acc_ms2 / hi, o.rounding, o.round_step_m) ==
+           RoundAmplitude(o.allowable_acc_ms2 / lo, o.rounding, o.round_step_m);
+  };
+  std::vector<std::vector<char>> amplitude_queued(ns, std::vector<char>(na, 0));
+  std::vector<char> amplitude_failed(ns, 0);
+  auto amplitude_batch_done = [&](std::size_t s) {  // under the lock
+    if (amplitude_failed[s] || !amplitudes_settled(s)) {
+      std::vector<std::size_t> rest;
+      for (std::size_t k = 0; k < na; ++k)
+        if (!amplitude_queued[s][k]) rest.push_back(k);
+      if (!rest.empty()) queue_amplitudes(s, rest, false);
+    }
+  };
+  std::vector<int> amplitude_in_flight(ns, 0);
+  // `planned`: the runs are already in the plan.
+  queue_amplitudes = [&](std::size_t s, const std::vector<std::size_t>& which, bool planned_already) {  // under the lock
     auto& row = result.rows[s];
-    row.speed_ms = o.speeds_ms[s];
-    row.sensitive_wavelength_m = result.sweep[s * nl + best].wavelength_m;
-    row.sensitive_wavelength_continuous_m = row.sensitive_wavelength_m;
-    row.a_max_ms2 = result.sweep[s * nl + best].a_max_ms2;
-    if (best == 0 || best == nl - 1)
-      warnings.push_back(fmt::format("{:.0f} km/h: the largest response is at the edge of the wavelength grid ({:g} m); "
-                                     "widen the grid", units::MsToKmh(row.speed_ms), row.sensitive_wavelength_m));
-    for (std::size_t i = best > 0 ? best - 1 : 0; i <= std::min(nl - 1, best + 1); ++i)
-      if (i != best && !result.sweep[s * nl + i].converged)
-        warnings.push_back(fmt::format("{:.0f} km/h: the run at {:g} m, next to the sensitive wavelength, did not converge: "
-                                       "the sensitive wavelength may be wrong", units::MsToKmh(row.speed_ms),
-                                       result.sweep[s * nl + i].wavelength_m));
-    row.amplitude_sweep.resize(na);
-  }
-  ParallelFor(ns, o.threads, [&](std::size_t s) {
-    const std::size_t best = best_index[s];
+    std::vector<std::size_t> runs;
+    for (std::size_t k : which) {
+      amplitude_queued[s][k] = 1;
+      const double amp = o.amplitudes_m[k];
+      if (std::abs(amp - o.sweep_amplitude_m) < 1e-12) {
+        row.amplitude_sweep[k].second = row.a_max_ms2;
+        report(planned_already ? 0 : 1, true);
+      } else {
+        runs.push_back(k);
+      }
+    }
+    amplitude_in_flight[s] += static_cast<int>(runs.size());
+    if (!planned_already) report(static_cast<std::ptrdiff_t>(runs.size()), false);
+    for (std::size_t k : runs)
+      pool.Add(kAmplitude + duration(s, row.sensitive_wavelength_m), [&, s, k] {
+        const double a = a_max(s, result.rows[s].sensitive_wavelength_m, o.amplitudes_m[k]);
+        std::lock_guard<std::mutex> lock(mutex);
+        result.rows[s].amplitude_sweep[k].second = a;
+        if (std::isnan(a)) amplitude_failed[s] = 1;
+        report(0, true);
+        if (--amplitude_in_flight[s] == 0) amplitude_batch_done(s);
+      });
+    if (runs.empty() && amplitude_in_flight[s] == 0) amplitude_batch_done(s);
+  };
+
+  // 3. The sensitive wavelength refined between the grid points around it: successive
+  //    parabolic interpolation on the bracket (lo, best, hi), which always holds the largest
+  //    value in its middle; stops when the step is below 0.1 m. One job: each run needs the last.
+  auto refine = [&](std::size_t s, std::size_t best) {
     auto& row = result.rows[s];
-    if (o.refine_evaluations <= 0 || best == 0 || best == nl - 1) return;
-    const auto& lo = result.sweep[s * nl + best - 1];
-    const auto& hi = result.sweep[s * nl + best + 1];
-    if (!lo.converged || !hi.converged || !lo.simulated || !hi.simulated) return;
-    // Successive parabolic interpolation on the bracket (lo, best, hi), which always holds the
-    // largest value in its middle; stops when the step is below 0.1 m.
-    std::array<std::pair<double, double>, 3> b{{{lo.wavelength_m, lo.a_max_ms2},
-                                                 {row.sensitive_wavelength_m, row.a_max_ms2},
-                                                 {hi.wavelength_m, hi.a_max_ms2}}};
+    std::array<std::pair<double, double>, 3> b;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      const auto& lo = result.sweep[s * nl + best - 1];
+      const auto& hi = result.sweep[s * nl + best + 1];
+      b = {{{lo.wavelength_m, lo.a_max_ms2}, {row.sensitive_wavelength_m, row.a_max_ms2}, {hi.wavelength_m, hi.a_max_ms2}}};
+    }
     double estimate = b[1].first;
+    int used = 0;
     for (int k = 0; k < o.refine_evaluations; ++k) {
       const double x = ParabolaVertex(b[0].first, b[0].second, b[1].first, b[1].second, b[2].first, b[2].second);
       if (std::isnan(x) || !(x > b[0].first && x < b[2].first)) break;
       estimate = x;
       if (std::abs(x - b[1].first) < 0.1) break;
-      const double y = a_max(row.speed_ms, x, o.sweep_amplitude_m);
+      const double y = a_max(s, x, o.sweep_amplitude_m);
+      ++used;
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        report(0, true);
+      }
       if (std::isnan(y)) break;
       if (y > b[1].second) {
         if (x < b[1].first) b = {b[0], {x, y}, b[1]};
@@ -244,18 +313,104 @@ ThresholdResult ComputeThresholds(const VehicleParameters& vehicle, const Thresh
       }
     }
     const double last = ParabolaVertex(b[0].first, b[0].second, b[1].first, b[1].second, b[2].first, b[2].second);
+    std::lock_guard<std::mutex> lock(mutex);
+    report(used - o.refine_evaluations, false);  // the evaluations not needed leave the plan
     row.sensitive_wavelength_continuous_m =
         std::round((std::isnan(last) || !(last > b[0].first && last < b[2].first) ? estimate : last) * 10) / 10;
-  });
+  };
 
-  // 3. The amplitude sweep at the (grid) sensitive wavelength; the sweep amplitude's run is reused.
-  ParallelFor(ns * na, o.threads, [&](std::size_t i) {
-    auto& row = result.rows[i / na];
-    const double amp = o.amplitudes_m[i % na];
-    const bool reuse = std::abs(amp - o.sweep_amplitude_m) < 1e-12;
-    row.amplitude_sweep[i % na] = {amp, reuse ? row.a_max_ms2 : a_max(row.speed_ms, row.sensitive_wavelength_m, amp)};
-    if (reuse) progress(0);
-  });
+  // 2. The wavelength sweep at the fixed amplitude, batch by batch per speed: the steady peak
+  //    and its neighbours first; then, while any, the points that can still beat the largest
+  //    a_max so far (prune) and the argmax's neighbours. Then the grid argmax.
+  auto sweep_done = [&](std::size_t s) {  // under the lock
+    std::size_t best = nl;
+    for (std::size_t i = 0; i < nl; ++i) {
+      const auto& p = result.sweep[s * nl + i];
+      if (p.simulated && p.converged && (best == nl || p.a_max_ms2 > result.sweep[s * nl + best].a_max_ms2)) best = i;
+    }
+    if (best == nl)
+      throw NumericalError(fmt::format("{:.0f} km/h: no run of the wavelength sweep converged",
+                                       units::MsToKmh(o.speeds_ms[s])));
+    auto& row = result.rows[s];
+    row.sensitive_wavelength_m = result.sweep[s * nl + best].wavelength_m;
+    row.sensitive_wavelength_continuous_m = row.sensitive_wavelength_m;
+    row.a_max_ms2 = result.sweep[s * nl + best].a_max_ms2;
+    auto& w = row_warnings[s];
+    if (best == 0 || best == nl - 1)
+      w.push_back(fmt::format("{:.0f} km/h: the largest response is at the edge of the wavelength grid ({:g} m); "
+                              "widen the grid", units::MsToKmh(row.speed_ms), row.sensitive_wavelength_m));
+    for (std::size_t i = best > 0 ? best - 1 : 0; i <= std::min(nl - 1, best + 1); ++i)
+      if (i != best && !result.sweep[s * nl + i].converged)
+        w.push_back(fmt::format("{:.0f} km/h: the run at {:g} m, next to the sensitive wavelength, did not converge: "
+                                "the sensitive wavelength may be wrong", units::MsToKmh(row.speed_ms),
+                                result.sweep[s * nl + i].wavelength_m));
+    const bool refinable = o.refine_evaluations > 0 && best > 0 && best < nl - 1 &&
+                           result.sweep[s * nl + best - 1].converged && result.sweep[s * nl + best + 1].converged;
+    if (!refinable) report(-o.refine_evaluations, false);  // planned at the start
+    if (refinable)
+      pool.Add(kRefine + o.refine_evaluations * duration(s, row.sensitive_wavelength_m), [&, s, best] { refine(s, best); });
+    row.amplitude_sweep.assign(na, {0.0, std::nan("")});
+    for (std::size_t k = 0; k < na; ++k) row.amplitude_sweep[k].first = o.amplitudes_m[k];
+    queue_amplitudes(s, first_amplitudes, true);
+  };
+  std::function<void(std::size_t, const std::vector<std::size_t>&)> queue_sweep;
+  auto next_sweep_batch = [&](std::size_t s) {  // under the lock, the speed's batch complete
+    const SweepPoint* p = &result.sweep[s * nl];
+    std::size_t best = nl;
+    for (std::size_t i = 0; i < nl; ++i)
+      if (p[i].simulated && p[i].converged && (best == nl || p[i].a_max_ms2 > p[best].a_max_ms2)) best = i;
+    const double peak = p[steady_peak[s]].steady_a_max_ms2;
+    std::vector<std::size_t> batch;
+    for (std::size_t i = 0; i < nl; ++i) {
+      if (p[i].simulated) continue;
+      const bool neighbour = best < nl && (i + 1 == best || i == best + 1);
+      const bool can_win = !prune || (p[i].steady_a_max_ms2 >= o.prune_fraction * peak &&
+                                      (best == nl || o.transient_bound * p[i].steady_a_max_ms2 >= p[best].a_max_ms2));
+      if (neighbour || can_win) batch.push_back(i);
+    }
+    if (batch.empty()) sweep_done(s);
+    else queue_sweep(s, batch);
+  };
+  queue_sweep = [&](std::size_t s, const std::vector<std::size_t>& batch) {  // under the lock
+    in_flight[s] = static_cast<int>(batch.size());
+    report(static_cast<std::ptrdiff_t>(batch.size()), false);
+    for (std::size_t i : batch) {
+      auto& p = result.sweep[s * nl + i];
+      p.simulated = true;  // queued: not a candidate for the next batch
+      pool.Add(kSweep + duration(s, p.wavelength_m), [&, s, i] {
+        auto& q = result.sweep[s * nl + i];
+        const double a = a_max(s, q.wavelength_m, o.sweep_amplitude_m);
+        std::lock_guard<std::mutex> lock(mutex);
+        q.a_max_ms2 = a;
+        q.converged = !std::isnan(a);
+        report(0, true);
+        if (--in_flight[s] == 0) next_sweep_batch(s);
+      });
+    }
+  };
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    for (std::size_t s = 0; s < ns; ++s) {
+      const std::size_t peak = steady_peak[s];
+      std::vector<std::size_t> first;
+      if (prune) {
+        for (std::size_t i = peak > 0 ? peak - 1 : 0; i <= std::min(nl - 1, peak + 1); ++i) first.push_back(i);
+      } else {
+        for (std::size_t i = 0; i < nl; ++i) first.push_back(i);
+      }
+      queue_sweep(s, first);
+      report(o.refine_evaluations + static_cast<std::ptrdiff_t>(first_amplitudes.size()), false);
+    }
+  }
+  pool.Run(o.threads);
+  std::vector<std::string> warnings;
+  for (std::size_t s = 0; s < ns; ++s) {
+    std::sort(run_warnings[s].begin(), run_warnings[s].end());
+    warnings.insert(warnings.end(), run_warnings[s].begin(), run_warnings[s].end());
+    warnings.insert(warnings.end(), row_warnings[s].begin(), row_warnings[s].end());
+  }
+
+  // 5. The linear factor per speed.
   for (auto& row : result.rows) {
     // k: least squares through the origin over the converged runs; linearity by R^2 of that fit.
     std::vector<std::pair<double, double>> used;

@@ -73,13 +73,50 @@ TEST(Thresholds, PrunedSweepGivesTheFullSweepsRow) {
   EXPECT_LT(simulated, full.sweep.size());
   EXPECT_EQ(pruned.rows[0].sensitive_wavelength_m, full.rows[0].sensitive_wavelength_m);
   EXPECT_DOUBLE_EQ(pruned.rows[0].linear_factor_per_s2, full.rows[0].linear_factor_per_s2);
-  // A pruned point is one whose steady response is below a fifth of the peak, and the full
-  // sweep confirms it is far below the largest a_max there.
+  // A pruned point is one whose steady response is below a fifth of the peak or, times the
+  // transient bound, below the largest a_max simulated; the full sweep confirms that the bound
+  // holds there and that the point is far below the largest a_max.
   for (std::size_t i = 0; i < pruned.sweep.size(); ++i)
     if (!pruned.sweep[i].simulated) {
       EXPECT_TRUE(std::isnan(pruned.sweep[i].a_max_ms2));
       EXPECT_LT(full.sweep[i].a_max_ms2, 0.5 * full.rows[0].a_max_ms2);
+      EXPECT_LE(full.sweep[i].a_max_ms2, o.transient_bound * full.sweep[i].steady_a_max_ms2);
     }
+}
+
+TEST(Thresholds, AmplitudeSweepShortcutGivesTheFullSweepsAmplitude) {
+  // Paper protocol on rigid rails: the smallest and largest amplitudes (and the reused sweep
+  // amplitude) give k within the tolerance of the fit over every amplitude, and the same
+  // rounded management amplitude, with 3 runs fewer.
+  ThresholdOptions o;
+  o.speeds_ms = {units::KmhToMs(300)};
+  for (double l = 60; l <= 120; l += 10) o.wavelengths_m.push_back(l);
+  o.amplitudes_m = {1e-3, 2e-3, 3e-3, 4e-3, 5e-3, 6e-3};
+  o.refine_evaluations = 0;
+  const auto vehicle = Crh380();
+  const auto shortcut = ComputeThresholds(vehicle, o);
+  o.amplitude_tolerance = 0;
+  const auto full = ComputeThresholds(vehicle, o);
+  const auto& a = shortcut.rows[0];
+  const auto& b = full.rows[0];
+  std::size_t simulated = 0;
+  for (auto [amp, acc] : a.amplitude_sweep) simulated += !std::isnan(acc);
+  EXPECT_EQ(simulated, 3u);  // 1, 2 (reused) and 6 mm
+  for (auto [amp, acc] : b.amplitude_sweep) EXPECT_FALSE(std::isnan(acc)) << amp;
+  // Guaranteed: within the tolerance (1e-3) when a_max / amplitude is monotone in the amplitude;
+  // measured: 7e-8.
+  EXPECT_NEAR(a.linear_factor_per_s2, b.linear_factor_per_s2, ThresholdOptions{}.amplitude_tolerance * b.linear_factor_per_s2);
+  EXPECT_EQ(a.management_amplitude_rounded_m, b.management_amplitude_rounded_m);
+  EXPECT_GT(a.linearity_r2, 0.9999);
+
+  // An allowable acceleration that puts [a] / k on a rounding step: the two end ratios could
+  // round differently, so every amplitude is simulated and the table is the full sweep's.
+  ThresholdOptions edge = o;
+  edge.amplitude_tolerance = 1e-3;
+  edge.allowable_acc_ms2 = b.linear_factor_per_s2 * 3e-3;
+  const auto on_step = ComputeThresholds(vehicle, edge);
+  for (auto [amp, acc] : on_step.rows[0].amplitude_sweep) EXPECT_FALSE(std::isnan(acc)) << amp;
+  EXPECT_DOUBLE_EQ(on_step.rows[0].linear_factor_per_s2, b.linear_factor_per_s2);
 }
 
 TEST(Thresholds, RegressionOutsideItsRangeIsFlagged) {

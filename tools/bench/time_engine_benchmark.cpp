@@ -73,8 +73,8 @@ BENCHMARK(BM_TimeEngineFlexibleTbt3352At350)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TimeEngineRigidTbt3352At350)->Unit(benchmark::kMillisecond);
 
 // One row of `trackwave thresholds --speeds 350` with the command's defaults: paper protocol,
-// flexible track, 40-200 m at 2 mm (pruned sweep, 3 refinement runs), amplitudes 1-6 mm; on
-// one thread so that the CPU time is the work.
+// flexible track, 40-200 m at 2 mm (pruned sweep: 3 runs; refinement: up to 3), amplitudes 1-6 mm
+// (the 2 mm run reused, 1 and 6 mm simulated); on one thread so that the CPU time is the work.
 void BM_ThresholdRowPaperFlexible350(benchmark::State& state) {
   vtsdm::ThresholdOptions o;
   o.speeds_ms = {units::KmhToMs(350)};

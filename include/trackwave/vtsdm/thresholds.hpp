@@ -32,16 +32,27 @@ struct ThresholdOptions {
   int waves = 10;
   SimulationOptions simulation;        ///< speed is overwritten per case
   int threads = 0;                     ///< 0 = one per hardware thread
-  /// Paper protocol: simulate only the grid points whose steady response is at least this
-  /// fraction of the steady peak at that speed, and their neighbours (0 = every point). The
-  /// entry transient raises a 10-wave sine's a_max over its steady value by at most 65 % on the
-  /// default grid, so a point below 20 % of the peak cannot be the argmax (docs/commands.md).
+  /// Paper protocol: simulate only the grid points that can hold the sensitive wavelength
+  /// (0 = every point, the paper's full sweep). A point is simulated if its steady response is
+  /// at least this fraction of the steady peak at that speed, and transient_bound times its
+  /// steady response reaches the largest a_max simulated so far at that speed; the argmax's grid
+  /// neighbours always are (the refinement needs them). docs/commands.md, "Pruned sweep".
   double prune_fraction = 0.2;
+  /// The largest a_max / steady response a 10-wave sine's entry transient gives at any grid
+  /// point (1.66 measured over 40-200 m at 200-400 km/h for the CRH380, docs/commands.md): a
+  /// point whose steady response times this is below a simulated a_max cannot be the argmax.
+  double transient_bound = 2.0;
+  /// Paper protocol: the amplitude sweep first simulates only its smallest and largest
+  /// amplitudes (the sweep amplitude's run is reused); the others only if a_max / amplitude
+  /// differs over those by more than this fraction, a run did not converge, or k between those
+  /// ratios could round the management amplitude differently. 0 = every amplitude.
+  double amplitude_tolerance = 1e-3;
   /// Extra evaluations (successive parabolic interpolation) that refine the sensitive
   /// wavelength between the grid points around the argmax; 0 = none.
   int refine_evaluations = 3;
   /// Called after each evaluation (from worker threads, serialised): runs done, runs planned
-  /// (the plan may grow by the refinement's evaluations).
+  /// (the plan grows when the pruned sweep or the amplitude sweep needs more runs, and shrinks
+  /// when the refinement stops early).
   std::function<void(std::size_t done, std::size_t planned)> on_progress;
   std::string Validate() const;
 };
@@ -68,7 +79,9 @@ struct ThresholdRowResult {
   /// that the table never allows more at a higher speed (MonotoneAmplitudes).
   double management_amplitude_monotone_m;
   double a_max_at_rounded_ms2;      ///< k times the rounded amplitude
-  std::vector<std::pair<double, double>> amplitude_sweep;  ///< (amplitude m, a_max)
+  /// (amplitude m, a_max); a_max NaN if not simulated (ThresholdOptions::amplitude_tolerance)
+  /// or not converged.
+  std::vector<std::pair<double, double>> amplitude_sweep;
 };
 
 struct Regression {
