@@ -198,6 +198,36 @@ void BeamChainSolver::Solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const 
   }
 }
 
+void BeamChainSolver::Solve(const BeamChainSolver& first, const BeamChainSolver& second, const Eigen::VectorXd& b,
+                            Eigen::VectorXd& x) {
+  if (first.nodes_ != second.nodes_) {
+    first.Solve(b, x);
+    second.Solve(b, x);
+    return;
+  }
+  // The two sweeps interleaved: each is a chain of dependent 2 x 2 products, the two independent.
+  const int n = first.nodes_, o1 = first.offset_, o2 = second.offset_;
+  Eigen::Vector2d y1 = b.segment<2>(o1), y2 = b.segment<2>(o2);
+  x.segment<2>(o1) = y1;
+  x.segment<2>(o2) = y2;
+  for (int i = 1; i < n; ++i) {
+    y1 = b.segment<2>(o1 + 2 * i) - first.lower_[i] * y1;
+    y2 = b.segment<2>(o2 + 2 * i) - second.lower_[i] * y2;
+    x.segment<2>(o1 + 2 * i) = y1;
+    x.segment<2>(o2 + 2 * i) = y2;
+  }
+  Eigen::Vector2d next1 = first.d_inverse_[n - 1] * x.segment<2>(o1 + 2 * (n - 1));
+  Eigen::Vector2d next2 = second.d_inverse_[n - 1] * x.segment<2>(o2 + 2 * (n - 1));
+  x.segment<2>(o1 + 2 * (n - 1)) = next1;
+  x.segment<2>(o2 + 2 * (n - 1)) = next2;
+  for (int i = n - 2; i >= 0; --i) {
+    next1 = first.d_inverse_[i] * x.segment<2>(o1 + 2 * i) - first.upper_[i] * next1;
+    next2 = second.d_inverse_[i] * x.segment<2>(o2 + 2 * i) - second.upper_[i] * next2;
+    x.segment<2>(o1 + 2 * i) = next1;
+    x.segment<2>(o2 + 2 * i) = next2;
+  }
+}
+
 namespace {
 
 // out[0, S) = init + A x + B y for column-major blocks A (na columns) and B (nb columns) of S
@@ -444,26 +474,23 @@ TrackWindow::TrackWindow(const TrackParameters& p, const NewmarkOptions& newmark
   shared->mass_.setFromTriplets(m.begin(), m.end());
   shared->damping_.setFromTriplets(c.begin(), c.end());
 
-  shared->static_solver_.compute(shared->stiffness_);
   const Eigen::SparseMatrix<double> effective = shared->stiffness_ + k_.a0 * shared->mass_ + k_.a1 * shared->damping_;
-  shared->dynamic_solver_.compute(effective);
-  if (shared->static_solver_.info() != Eigen::Success || shared->dynamic_solver_.info() != Eigen::Success)
-    throw NumericalError("track window: the stiffness matrix is not positive definite");
-  // Fast exact solvers for the step: the lateral window's rails as beam chains, the vertical window
-  // by fastener spans; the general sparse LDL^T where the structure does not allow them.
-  if (lateral) {
-    shared->chains_ = true;
-    for (int side = 0; side < 2; ++side) shared->chains_ = shared->rail_chains_[side].Factorise(effective, side * 2 * rail_nodes_, rail_nodes_) && shared->chains_;
-  } else {
-    std::vector<int> cells(dofs_);
-    for (int i = 0; i < dofs_; ++i) cells[i] = CellOf(i);
-    shared->by_spans_ = shared->spans_.Factorise(effective, cells);
-  }
+  Factorise(shared->stiffness_, shared->static_solver_);
+  Factorise(effective, shared->dynamic_solver_);
   // Inverses restricted to the rail DOFs: the compliance between any two contact points.
-  Eigen::MatrixXd unit = Eigen::MatrixXd::Zero(dofs_, rail_dofs_);
-  for (int i = 0; i < rail_dofs_; ++i) unit(i, i) = 1.0;
-  shared->static_rail_ = shared->static_solver_.solve(unit).topRows(rail_dofs_);
-  shared->dynamic_columns_ = shared->dynamic_solver_.solve(unit);
+  shared->static_rail_.resize(rail_dofs_, rail_dofs_);
+  shared->dynamic_columns_.resize(dofs_, rail_dofs_);
+  BlockChainSolver::Workspace w;
+  if (shared->dynamic_solver_.kind == Solver::Kind::kSpans) w = shared->dynamic_solver_.spans.MakeWorkspace();
+  Eigen::VectorXd unit = Eigen::VectorXd::Zero(dofs_), x(dofs_);
+  for (int j = 0; j < rail_dofs_; ++j) {
+    unit(j) = 1.0;
+    shared->static_solver_.Solve(unit, x, w);
+    shared->static_rail_.col(j) = x.head(rail_dofs_);
+    shared->dynamic_solver_.Solve(unit, x, w);
+    shared->dynamic_columns_.col(j) = x;
+    unit(j) = 0.0;
+  }
   shared->dynamic_rail_ = shared->dynamic_columns_.topRows(rail_dofs_);
   shared->column_rows_.resize(rail_dofs_);
   for (int j = 0; j < rail_dofs_; ++j) {
@@ -476,8 +503,41 @@ TrackWindow::TrackWindow(const TrackParameters& p, const NewmarkOptions& newmark
   }
   u_ = v_ = a_ = rhs_ = predicted_ = work_ = Eigen::VectorXd::Zero(dofs_);
   shared->mass_diagonal_ = Eigen::VectorXd(shared->mass_.diagonal());
-  if (shared->by_spans_) span_work_ = shared->spans_.MakeWorkspace();
+  span_work_ = std::move(w);
   f_ = std::move(shared);
+}
+
+void TrackWindow::Factorise(const Eigen::SparseMatrix<double>& a, Solver& s) const {
+  if (plane_ == Plane::kLateral) {
+    bool chains = true;
+    for (int side = 0; side < 2; ++side) chains = s.chains[side].Factorise(a, side * 2 * rail_nodes_, rail_nodes_) && chains;
+    if (chains) {
+      s.kind = Solver::Kind::kChains;
+      return;
+    }
+  } else {
+    std::vector<int> cells(dofs_);
+    for (int i = 0; i < dofs_; ++i) cells[i] = CellOf(i);
+    if (s.spans.Factorise(a, cells)) {
+      s.kind = Solver::Kind::kSpans;
+      return;
+    }
+  }
+  s.kind = Solver::Kind::kGeneral;
+  s.general.compute(a);
+  if (s.general.info() != Eigen::Success) throw NumericalError("track window: the stiffness matrix is not positive definite");
+}
+
+void TrackWindow::Solver::Solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, BlockChainSolver::Workspace& w) const {
+  switch (kind) {
+    case Kind::kChains:
+      // The two rails are every DOF of the lateral window.
+      return BeamChainSolver::Solve(chains[0], chains[1], b, x);
+    case Kind::kSpans:
+      return spans.Solve(b, x, w);
+    case Kind::kGeneral:
+      x = Eigen::VectorXd(general.solve(b));  // b may be x
+  }
 }
 
 // Every field of TrackParameters that enters the matrices (all but the name): a field added to
@@ -538,7 +598,7 @@ Eigen::VectorXd TrackWindow::LoadVector(const std::vector<Point>& points, const 
 }
 
 void TrackWindow::SolveStatic(const std::vector<Point>& points, const std::vector<double>& loads_n) {
-  u_ = f_->static_solver_.solve(LoadVector(points, loads_n));
+  f_->static_solver_.Solve(LoadVector(points, loads_n), u_, span_work_);
   v_.setZero();
   a_.setZero();
 }
@@ -548,13 +608,7 @@ void TrackWindow::Predict() {
   rhs_ = f_->mass_diagonal_.cwiseProduct(k_.a0 * u_ + k_.a2 * v_ + k_.a3 * a_);  // the mass is lumped
   work_ = k_.a1 * u_ + k_.a4 * v_ + k_.a5 * a_;
   rhs_.noalias() += f_->damping_ * work_;
-  if (f_->chains_) {
-    for (const auto& chain : f_->rail_chains_) chain.Solve(rhs_, predicted_);
-  } else if (f_->by_spans_) {
-    f_->spans_.Solve(rhs_, predicted_, span_work_);
-  } else {
-    predicted_ = f_->dynamic_solver_.solve(rhs_);
-  }
+  f_->dynamic_solver_.Solve(rhs_, predicted_, span_work_);
 }
 
 std::pair<double, double> TrackWindow::VelocityAffine(const Point& p) const {

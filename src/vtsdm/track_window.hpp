@@ -26,6 +26,9 @@ class BeamChainSolver {
   bool Factorise(const Eigen::SparseMatrix<double>& a, int offset, int nodes);
   /// x = A^-1 b on this chain's rows (other rows untouched). x may be b.
   void Solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const;
+  /// Both chains (the two rails) at once, their sweeps interleaved: x may be b.
+  static void Solve(const BeamChainSolver& first, const BeamChainSolver& second, const Eigen::VectorXd& b,
+                    Eigen::VectorXd& x);
 
  private:
   int offset_ = 0, nodes_ = 0;
@@ -127,17 +130,24 @@ class TrackWindow {
   int rail_nodes_, slab_nodes_per_slab_, support_dofs_per_segment_, rail_dofs_, dofs_, shift_rail_nodes_;
   double element_m_, length_m_, start_m_ = 0;
   int CellOf(int dof) const;
+  // The lateral window's two rails as beam chains, the vertical window by fastener spans (cell
+  // of a DOF: its position / fastener spacing), a general sparse LDL^T where the structure does
+  // not allow them.
+  struct Solver {
+    std::array<BeamChainSolver, 2> chains;
+    BlockChainSolver spans;
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> general;
+    enum class Kind { kChains, kSpans, kGeneral } kind = Kind::kGeneral;
+    /// x = A^-1 b; x may be b. No allocation but in the general case.
+    void Solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, BlockChainSolver::Workspace& w) const;
+  };
+  void Factorise(const Eigen::SparseMatrix<double>& a, Solver& s) const;
   // What every copy shares: the matrices, their factorisations and the precomputed inverses.
   struct Factorised {
     Eigen::SparseMatrix<double> mass_, damping_, stiffness_;
-    // The static stiffness and the Newmark-effective stiffness K + a0 M + a1 C.
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> static_solver_, dynamic_solver_;
-    // The lateral window's two rails, each a beam chain: its dynamic solve without the general solver.
-    std::array<BeamChainSolver, 2> rail_chains_;
-    bool chains_ = false;
-    // The vertical window by fastener spans (cell of a DOF: its position / fastener spacing).
-    BlockChainSolver spans_;
-    bool by_spans_ = false;
+    // The static stiffness and the Newmark-effective stiffness K + a0 M + a1 C, each factorised
+    // by the fastest exact solver the window's structure allows.
+    Solver static_solver_, dynamic_solver_;
     Eigen::MatrixXd static_rail_, dynamic_rail_;  // inverses restricted to the rail DOFs
     Eigen::MatrixXd dynamic_columns_;  // K_eff^-1 columns of the rail DOFs over all DOFs
     // Per column the rows [first, last) outside which its entries are below 1e-17 of its largest

@@ -57,8 +57,6 @@ VehicleStepper::Context VehicleStepper::MakeContext(const VehicleMatrix& stiffne
   c.a0m_a1c = a0m_a1c;
   c.inertia = inertia;
   c.lateral = lateral;
-  // LU: the creep stiffness is not symmetric.
-  c.a0_inverse = VehicleMatrix(stiffness + a0m_a1c + kt0_ * jz_.transpose() * jz_).partialPivLu().inverse();
   c.b.setZero();
   c.fq.setZero();
   c.fz.setZero();
@@ -74,10 +72,19 @@ VehicleStepper::Context VehicleStepper::MakeContext(const VehicleMatrix& stiffne
       c.fz(kWheels + j) = f22_ * dv_dq_ / speed_;
     }
   }
-  c.a0_inverse_b = c.a0_inverse * c.b;
-  c.e = RailMatrix(c.fz.asDiagonal()) - c.fq * c.a0_inverse_b;
   c.stiffness_sparse = c.stiffness.sparseView();
-  c.fq_sparse = c.fq.sparseView();
+  if (inertia) {
+    // LU: the creep stiffness is not symmetric.
+    c.a_inverse = VehicleMatrix(stiffness + a0m_a1c).partialPivLu().inverse();
+    c.h = c.a_inverse * jz_.transpose();
+    c.w = c.a_inverse * c.b.rightCols<kWheels>();
+    const auto fl = c.fq.bottomRows<kWheels>();
+    c.g1 = jz_ * c.h;
+    c.g2 = jz_ * c.w;
+    c.g3 = fl * c.h;
+    c.g4 = c.fz.tail<kWheels>().asDiagonal();
+    c.g4 -= fl * c.w;
+  }
   return c;
 }
 
@@ -85,6 +92,7 @@ void VehicleStepper::SetState(const VehicleVector& q, const VehicleVector& v, co
   q_ = q;
   v_ = v;
   a_ = a;
+  history_ = false;
 }
 
 void VehicleStepper::SetEquilibriumAcceleration(const WheelVector& rail_height, const VehicleVector& external) {
@@ -97,6 +105,7 @@ void VehicleStepper::SetEquilibriumAcceleration(const WheelVector& rail_height, 
   c.inertia = false;
   Residual(c, rail_height, external, rigid);
   a_ = -(damping_ * v_ + rv_).cwiseQuotient(mass_diagonal_);
+  history_ = false;
 }
 
 void VehicleStepper::Residual(const Context& c, const WheelVector& rail_height, const VehicleVector& external,
@@ -151,38 +160,90 @@ void VehicleStepper::Residual(const Context& c, const WheelVector& rail_height, 
   }
 }
 
+// The contact-space iteration. The Newton equations J dx = r of a step, with the force
+// increments f = (f_v, f_l) (vertical Hertz, lateral creep reaction) as unknowns:
+//   A dq - Jz^T f_v + B_l dz_l = r_v,   dz + C f = r_z,
+//   f_v = Kt (dz_v - Jz dq),            f_l = Fl dq + fz_l dz_l,
+// A = K + a0 M + a1 C (constant), Kt = diag(contact tangents), C the rails' compliance at the
+// wheels. Eliminating dq = g + H f_v - W dz_l (g = A^-1 r_v) and dz leaves 16 equations in f:
+//   (I + [Kt T_v; T_l]) f = [Kt (r_zv - Jz g + G2 r_zl); Fl g + G4 r_zl],
+//   T_v = C_v + [G1 0] + G2 C_l,  T_l = G4 C_l - [G3 0]
+// (C_v, C_l the compliance's vertical and lateral rows). T_v, T_l change with the compliance
+// (once per step), the 16 x 16 matrix with the tangents (every iteration: exact Newton, about
+// 3 iterations per step; a modified iteration that kept it over a step was slower, its linear
+// convergence costing more iterations than the factorisations it saved).
+void VehicleStepper::PrepareContactIteration(const Context& c, const RailResponse& rails) {
+  tv_.setZero();
+  tl_.setZero();
+  if (!rails.rigid) {
+    tv_ = rails.compliance.topRows<kWheels>();
+    if (c.lateral) {
+      tv_.noalias() += c.g2 * rails.compliance.bottomRows<kWheels>();
+      tl_.noalias() = c.g4 * rails.compliance.bottomRows<kWheels>();
+    }
+  }
+  tv_.leftCols<kWheels>() += c.g1;
+  if (c.lateral) tl_.leftCols<kWheels>() -= c.g3;
+}
+
+void VehicleStepper::FactoriseContactIteration(bool rigid) {
+  if (rigid) {
+    // dz = 0 and dz_l = 0: only f_v enters dq, from (I + Kt G1) f_v = -Kt Jz g.
+    vertical_matrix_.setIdentity();
+    for (int j = 0; j < kWheels; ++j) vertical_matrix_.row(j) += kt_[j] * tv_.row(j).head<kWheels>();
+    vertical_lu_.compute(vertical_matrix_);
+    return;
+  }
+  contact_matrix_.setIdentity();
+  for (int j = 0; j < kWheels; ++j) contact_matrix_.row(j) += kt_[j] * tv_.row(j);
+  contact_matrix_.bottomRows<kWheels>() += tl_;
+  contact_lu_.compute(contact_matrix_);
+}
+
+void VehicleStepper::ContactIteration(const Context& c, const RailResponse& rails) {
+  y_.noalias() = c.a_inverse * rv_;  // g
+  // On rigid rails r_z = 0 and f_l does not enter dq: the lateral rows are skipped.
+  WheelVector rl = WheelVector::Zero(), fl_g = WheelVector::Zero(), g4_rl = WheelVector::Zero();
+  if (c.lateral && !rails.rigid) {
+    rl.noalias() = c.g2 * rz_.tail<kWheels>();
+    g4_rl.noalias() = c.g4 * rz_.tail<kWheels>();
+    for (int j = 0; j < kWheels; ++j)
+      fl_g(j) = c.fq(kWheels + j, ws_y_[j]) * y_(ws_y_[j]) + c.fq(kWheels + j, ws_psi_[j]) * y_(ws_psi_[j]);
+  }
+  for (int j = 0; j < kWheels; ++j) {
+    t_(j) = kt_[j] * (rz_(j) - jz_rows_[j].Dot(y_) + rl(j));
+    t_(kWheels + j) = fl_g(j) + g4_rl(j);
+  }
+  if (rails.rigid) {
+    f_.head<kWheels>() = vertical_lu_.solve(t_.head<kWheels>());
+    y_.noalias() += c.h * f_.head<kWheels>();
+    d_ -= y_;
+    q_ = q_n_ + d_;
+    return;
+  }
+  f_ = contact_lu_.solve(t_);
+  dz_ = rz_;
+  dz_.noalias() -= rails.compliance * f_;
+  y_.noalias() += c.h * f_.head<kWheels>();
+  if (c.lateral) y_.noalias() -= c.w * dz_.tail<kWheels>();
+  d_ -= y_;
+  q_ = q_n_ + d_;
+  z_ -= dz_;
+}
+
 bool VehicleStepper::Solve(const Context& c, const WheelVector& rail_height, const VehicleVector& external,
                            const RailResponse& rails, int max_iterations) {
-  bool modified = true;
-  double last_residual = 0;
-  for (iterations_ = 1; iterations_ <= max_iterations + kModifiedIterations; ++iterations_) {
+  // Newton's method: with inertia in the contact space (16 equations), without (static
+  // equilibrium: A is singular without the contact stiffness) on the full Jacobian.
+  for (iterations_ = 1; iterations_ <= max_iterations; ++iterations_) {
     Residual(c, rail_height, external, rails);
-    const double residual = rv_.cwiseAbs().maxCoeff();
-    if (iterations_ > 1 && residual <= o_.tolerance * scale_ && rz_.cwiseAbs().maxCoeff() <= o_.tolerance * d0_ * (scale_ / p0_))
+    if (iterations_ > 1 && rv_.cwiseAbs().maxCoeff() <= o_.tolerance * scale_ &&
+        rz_.cwiseAbs().maxCoeff() <= o_.tolerance * d0_ * (scale_ / p0_))
       return true;
-    // The modified iteration contracts where the contact tangents stay near kt0; where they do
-    // not (a wheel lifting off, violent motion) its residual grows, and Newton takes over.
-    if (iterations_ > kModifiedIterations || (iterations_ > 1 && residual > last_residual)) modified = false;
-    last_residual = residual;
-    if (modified) {
-      // Modified Newton: y = A0^-1 R_v, (I + C E) dz = R_z - C Fq y, dq = y - A0^-1 B dz.
-      y_.noalias() = c.a0_inverse * rv_;
-      if (rails.rigid) {
-        dz_ = rz_;
-      } else {
-        if (iterations_ == 1) {
-          schur_.setIdentity();
-          schur_.noalias() += rails.compliance * c.e;
-          schur_lu_.compute(schur_);
-        }
-        t_.noalias() = c.fq_sparse * y_;
-        rz_.noalias() -= rails.compliance * t_;
-        dz_ = schur_lu_.solve(rz_);
-      }
-      y_.noalias() -= c.a0_inverse_b * dz_;
-      d_ -= y_;
-      q_ = q_n_ + d_;
-      z_ -= dz_;
+    if (c.inertia) {
+      if (iterations_ == 1) PrepareContactIteration(c, rails);
+      FactoriseContactIteration(rails.rigid);
+      ContactIteration(c, rails);
       continue;
     }
     {
@@ -210,7 +271,7 @@ bool VehicleStepper::Solve(const Context& c, const WheelVector& rail_height, con
     q_ = q_n_ + d_;
     z_ -= dx_.tail<kRailUnknowns>();
   }
-  iterations_ = max_iterations + kModifiedIterations;
+  iterations_ = max_iterations;
   return false;
 }
 
@@ -218,6 +279,7 @@ bool VehicleStepper::SolveStatic(const RailMatrix& static_compliance, int max_it
   RailResponse rails;
   rails.rigid = false;
   rails.compliance = static_compliance;
+  history_ = false;
   q_n_ = q_;
   d_.setZero();
   const bool ok = Solve(static_, WheelVector::Zero(), VehicleVector::Zero(), rails, max_iterations);
@@ -229,13 +291,23 @@ bool VehicleStepper::Step(const WheelVector& rail_height, const VehicleVector& e
   q_n_ = q_;
   v_n_ = v_;
   a_n_ = a_;
-  // Predictor: the vehicle moving on with its acceleration, the rails answering the last step's
-  // forces; Newton corrects both (fewer iterations than starting from the last state).
-  d_ = k_.dt * v_n_ + (0.5 * k_.dt * k_.dt) * a_n_;
+  // Predictor: the vehicle's acceleration and the wheel-rail forces extrapolated linearly from
+  // the last two steps (after a restart: held), the displacement by Newmark's rule with that
+  // acceleration, the rails answering those forces; Newton corrects both.
+  const double beta = 1 / (k_.a0 * k_.dt * k_.dt);
+  force_n_ = force_;
+  if (history_) {
+    a_pred_ = 2 * a_n_ - a_prev_;
+    force_pred_ = 2 * force_n_ - force_prev_;
+  } else {
+    a_pred_ = a_n_;
+    force_pred_ = force_n_;
+  }
+  d_ = k_.dt * v_n_ + (k_.dt * k_.dt) * ((0.5 - beta) * a_n_ + beta * a_pred_);
   q_ = q_n_ + d_;
   if (!rails.rigid) {
     z_ = rails.predicted;
-    z_.noalias() -= rails.compliance * force_;
+    z_.noalias() -= rails.compliance * force_pred_;
   }
   rail_offset_force_.noalias() = contact_y_.transpose() * ((f22_ / speed_) * rails.lateral_velocity_offset);
   const bool converged = Solve(dynamic_, rail_height, external, rails, o_.max_iterations);
@@ -243,6 +315,9 @@ bool VehicleStepper::Step(const WheelVector& rail_height, const VehicleVector& e
   a_ = k_.a0 * d_ - k_.a2 * v_n_ - k_.a3 * a_n_;
   v_ = v_n_ + k_.dt * ((1 - k_.gamma) * a_n_ + k_.gamma * a_);
   for (int j = 0; j < kWheels; ++j) lateral_push_[j] = -lateral_load_(j);
+  a_prev_ = a_n_;
+  force_prev_ = force_n_;
+  history_ = true;
   return converged;
 }
 

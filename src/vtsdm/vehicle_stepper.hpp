@@ -11,11 +11,11 @@
 // reaction of the creep force, L = f22 ((y_w' - y_r')/v - psi), and the rail's lateral
 // displacement also enters the rolling-radius difference.
 //
-// Newton's method on (q, z): modified Newton first, with the Jacobian at the static contact
-// tangent kt0, which is constant over the run (its 31 x 31 block is inverted once; each step
-// factorises only a 16 x 16 Schur complement, and not even that on rigid rails); then Newton
-// with the actual tangents (refactorised every iteration) if that has not converged in
-// kModifiedIterations or its residual grew. Converged when
+// Newton's method on (q, z) with the actual contact tangents. With inertia it is solved in the
+// contact space: the vehicle block without the contacts (K + a0 M + a1 C) is constant over the
+// run and inverted once, and an iteration factorises only a 16 x 16 system in the force
+// increments (vehicle_stepper.cpp); static equilibrium (no inertia) uses the full Jacobian,
+// since the wheelsets then rest on the contacts alone. Converged when
 // |force residual| <= tolerance * S and |rail residual| <= tolerance * d0 S / P0, S the step's
 // largest generalised force (non-inertial or inertial, at least the static wheel load P0) and d0
 // the Hertz deflection at P0 (NewmarkOptions::tolerance: one tolerance for every run). The
@@ -53,7 +53,6 @@ class VehicleStepper {
   // kCreep: Kalker's linear creep forces at the speed (the runs). kRestrained: each contact point
   // held to the rails laterally and longitudinally (standstill: static equilibrium, drift check).
   enum class Contact { kCreep, kRestrained };
-  static constexpr int kModifiedIterations = 12;
 
   VehicleStepper(const VehicleModel& m, const CreepModel& creep, double speed_ms, const NewmarkOptions& o,
                  Contact contact);
@@ -88,23 +87,32 @@ class VehicleStepper {
   const VehicleModel& model() const { return m_; }
 
  private:
-  // The Jacobian blocks with the static contact tangent, constant over a run.
+  // The Jacobian's constant parts, and (with inertia) those of the contact-space iteration.
   struct Context {
     VehicleMatrix stiffness, a0m_a1c;  // K (+ creep or restraint), a0 M + a1 C (zero when static)
-    VehicleMatrix a0_inverse;          // (K + a0 M + a1 C + kt0 Jz^T Jz)^-1
-    Eigen::Matrix<double, kVehicleDofs, kRailUnknowns> b, a0_inverse_b;  // d(R_v)/dz, A0^-1 B
-    Eigen::Matrix<double, kRailUnknowns, kVehicleDofs> fq;               // d(force)/dq
-    RailVector fz;                                                       // d(force)/dz (diagonal)
-    RailMatrix e;                                                        // diag(fz) - Fq A0^-1 B
-    // The same K and Fq as sparse matrices for the products of every iteration (K has about 150
-    // nonzeros of 961, Fq 2 per row).
-    Eigen::SparseMatrix<double, Eigen::RowMajor> stiffness_sparse, fq_sparse;
+    Eigen::Matrix<double, kVehicleDofs, kRailUnknowns> b;  // d(R_v)/dz (vertical columns set per iteration)
+    Eigen::Matrix<double, kRailUnknowns, kVehicleDofs> fq;  // d(force)/dq (vertical rows set per iteration)
+    RailVector fz;                                         // d(force)/dz (diagonal)
+    // K as a sparse matrix for the product of every iteration (about 150 nonzeros of 961).
+    Eigen::SparseMatrix<double, Eigen::RowMajor> stiffness_sparse;
     bool inertia, lateral;
+    // The contact-space iteration (vehicle_stepper.cpp): A = K + a0 M + a1 C without the contact
+    // stiffness (invertible with inertia), H = A^-1 Jz^T, W = A^-1 B_l (B_l = d(R_v)/d(y_r)) and
+    // the 8 x 8 blocks G1 = Jz H, G2 = Jz W, G3 = Fl H, G4 = diag(fz_l) - Fl W (Fl: the lateral
+    // forces' rows of d(force)/dq).
+    VehicleMatrix a_inverse;
+    Eigen::Matrix<double, kVehicleDofs, kWheels> h, w;
+    Eigen::Matrix<double, kWheels, kWheels> g1, g2, g3, g4;
   };
   Context MakeContext(const VehicleMatrix& stiffness, const VehicleMatrix& a0m_a1c, bool inertia, bool lateral) const;
   // The residuals (forces, rails) at the current (q, z); sets the loads and v1, a1.
   void Residual(const Context& c, const WheelVector& rail_height, const VehicleVector& external,
                 const RailResponse& rails);
+  // The contact-space iteration: its per-step blocks T_v, T_l (from the compliance), its matrix
+  // (from the current contact tangents) and one update of (q, z).
+  void PrepareContactIteration(const Context& c, const RailResponse& rails);
+  void FactoriseContactIteration(bool rigid);
+  void ContactIteration(const Context& c, const RailResponse& rails);
   // Newton on (q, z) from the current iterate; returns converged.
   bool Solve(const Context& c, const WheelVector& rail_height, const VehicleVector& external, const RailResponse& rails,
              int max_iterations);
@@ -129,11 +137,18 @@ class VehicleStepper {
   // a0 M (about 3e-5 N at dt = 0.25 ms, near the tolerance of 1e-9 P0), so that Newton
   // stalled above the tolerance on small time steps.
   VehicleVector q_, d_, v_, a_, q_n_, v_n_, a_n_, v1_, a1_, rv_, y_, rail_offset_force_;
-  RailVector z_, force_, rz_, dz_, t_;
+  RailVector z_, force_, rz_, dz_, t_, f_;
+  // The predictor's history: the last step's start acceleration and forces (valid if history_).
+  VehicleVector a_prev_, a_pred_;
+  RailVector force_n_, force_prev_, force_pred_;
+  bool history_ = false;
   WheelLoads p_{}, kt_{}, lateral_push_{};
   WheelVector lateral_load_;
-  RailMatrix schur_;
-  Eigen::PartialPivLU<RailMatrix> schur_lu_;
+  Eigen::Matrix<double, kWheels, kRailUnknowns> tv_, tl_;
+  RailMatrix contact_matrix_;
+  Eigen::PartialPivLU<RailMatrix> contact_lu_;
+  Eigen::Matrix<double, kWheels, kWheels> vertical_matrix_;  // rigid rails: the f_v block alone
+  Eigen::PartialPivLU<Eigen::Matrix<double, kWheels, kWheels>> vertical_lu_;
   using Full = Eigen::Matrix<double, kVehicleDofs + kRailUnknowns, kVehicleDofs + kRailUnknowns>;
   Full jac_;
   Eigen::PartialPivLU<Full> full_lu_;
