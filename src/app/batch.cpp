@@ -14,6 +14,7 @@
 #include <fstream>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <thread>
 #include <unordered_set>
@@ -110,6 +111,60 @@ bool AlignToReference(store::Database& db, long long run_id, std::vector<std::st
 }
 
 }  // namespace
+
+// Copies each committed file's pages from the write-ahead log into the database, on its own
+// connection and thread, while the writer goes on with the next file (the core would idle
+// otherwise: the writer is one thread). The last file's pages are left to the checkpoint SQLite
+// makes when the batch closes the database. A checkpoint that fails changes nothing: the pages
+// stay in the log, which stays valid, and the next checkpoint copies them.
+class Checkpointer {
+ public:
+  explicit Checkpointer(std::string path) : path_(std::move(path)), thread_([this] { Run(); }) {}
+  ~Checkpointer() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_all();
+    thread_.join();
+  }
+  Checkpointer(const Checkpointer&) = delete;
+  Checkpointer& operator=(const Checkpointer&) = delete;
+
+  void Committed() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      pending_ = true;
+    }
+    wake_.notify_all();
+  }
+
+ private:
+  void Run() {
+    std::unique_ptr<store::Database> db;
+    for (;;) {
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        wake_.wait(lock, [&] { return stop_ || pending_; });
+        if (stop_) return;
+        pending_ = false;
+      }
+      try {
+        if (!db) db = std::make_unique<store::Database>(path_, store::OpenMode::kExisting);
+        db->CheckpointWal();
+        trace::Mark("checkpointed");
+      } catch (const std::exception&) {
+        return;  // the batch goes on; closing the database checkpoints what is left
+      }
+    }
+  }
+
+  const std::string path_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool pending_ = false, stop_ = false;
+  std::thread thread_;  // last: it starts once the members it uses exist
+};
 
 // The workers read, analyse and PSD the inbox's files in order, at most `jobs` files ahead of
 // the writer. Reading needs only the files and their profiles, so it starts as soon as the
@@ -404,6 +459,11 @@ BatchSummary ProcessInbox(store::Database& db, const BatchOptions& options, Inbo
   const auto& files = pipeline.files();
   const auto hashes = db.RunHashes();
   pipeline.Begin(options, std::unordered_set<std::string>(hashes.begin(), hashes.end()));
+  std::optional<Checkpointer> checkpointer;
+  if (files.size() > 1) {
+    db.DisableAutoCheckpoint();
+    checkpointer.emplace(db.path());
+  }
 
   BatchSummary summary;
   for (std::size_t k = 0; k < files.size(); ++k) {
@@ -456,6 +516,7 @@ BatchSummary ProcessInbox(store::Database& db, const BatchOptions& options, Inbo
         trace::Mark("results stored");
         tx.Commit();
         trace::Mark("committed");
+        if (checkpointer) checkpointer->Committed();
       } catch (const std::exception& e) {
         if (!IsFileError(e)) throw;  // the database failed: the file stays in the inbox
         if (!taken) pipeline.Take(k);

@@ -139,6 +139,12 @@ Database::~Database() {
 
 void Database::RequireDurableCommits() { db_->exec("PRAGMA synchronous = FULL"); }
 
+void Database::DisableAutoCheckpoint() { db_->exec("PRAGMA wal_autocheckpoint = 0"); }
+
+bool Database::CheckpointWal() {
+  return sqlite3_wal_checkpoint_v2(db_->getHandle(), "main", SQLITE_CHECKPOINT_PASSIVE, nullptr, nullptr) == SQLITE_OK;
+}
+
 std::optional<long long> Database::FindRunByHash(const std::string& sha256) const {
   return Guarded(path_, "looking up a run by its SHA-256", [&]() -> std::optional<long long> {
     SQLite::Statement q(*db_, "SELECT id FROM runs WHERE source_sha256 = ?");

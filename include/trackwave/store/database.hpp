@@ -168,6 +168,14 @@ class Database {
   /// it because it moves a file out of its inbox once its commit has returned.
   void RequireDurableCommits();
 
+  /// Leaves checkpointing the write-ahead log to CheckpointWal() on another connection: with
+  /// SQLite's automatic checkpoint (every 1000 pages, 64 MB here) the writer's commit would copy
+  /// the log into the database itself, inside the batch's serial path.
+  void DisableAutoCheckpoint();
+  /// Copies what the write-ahead log holds into the database as far as readers allow (SQLite's
+  /// PASSIVE checkpoint: never waits, never blocks a writer). False if it could not start.
+  bool CheckpointWal();
+
   /// The newest db/ script this build knows, and the newest applied to this database (by
   /// number: docs/schema.md; the applied scripts are listed in its schema_migrations table).
   static int CurrentSchemaVersion();
