@@ -13,8 +13,14 @@
 
 namespace trackwave::dsp {
 
+Band Band::Range(double min_wavelength_m, double max_wavelength_m) {
+  return Band{fmt::format("{:g}-{:g}m", min_wavelength_m, max_wavelength_m), min_wavelength_m, max_wavelength_m};
+}
+
 std::string Band::Label() const {
-  return fmt::format("{} ({:g}-{:g} m)", name, min_wavelength_m, max_wavelength_m);
+  const std::string range = fmt::format("{:g}-{:g} m", min_wavelength_m, max_wavelength_m);
+  if (name.empty() || name == Range(min_wavelength_m, max_wavelength_m).name) return range;
+  return fmt::format("{} ({})", name, range);
 }
 
 std::optional<Band> StandardBand(const std::string& name, Channel channel) {
@@ -36,7 +42,7 @@ Band ParseBand(const std::string& spec, Channel channel) {
       double lo = std::stod(spec.substr(0, colon), &used1);
       double hi = std::stod(spec.substr(colon + 1), &used2);
       if (used1 == colon && used2 == spec.size() - colon - 1 && lo > 0 && hi > lo)
-        return Band{fmt::format("{:g}-{:g}m", lo, hi), lo, hi};
+        return Band::Range(lo, hi);
     } catch (const std::exception&) {
     }
   }

@@ -99,14 +99,17 @@ document.querySelectorAll('table.findings').forEach(function (t) {
 )";
 }
 
-/// The band of a finding from its label, e.g. "S110 (55-220 m)" or "D1 (3-25 m)".
+/// The band of a finding from its label (dsp::Band::Label), e.g. "S110 (55-220 m)", "D1 (3-25 m)"
+/// or a band named by its range, "1.5-200 m" (stored before session 5 as "1.5-200m (1.5-200 m)").
 std::optional<dsp::Band> BandOfLabel(const std::string& label) {
-  const auto open = label.find('('), dash = label.find('-', open == std::string::npos ? 0 : open);
-  if (open == std::string::npos || dash == std::string::npos) return std::nullopt;
+  const auto open = label.find('(');
+  const std::size_t start = open == std::string::npos ? 0 : open + 1;
+  const auto dash = label.find('-', start);
+  if (dash == std::string::npos) return std::nullopt;
   try {
-    const double lo = std::stod(label.substr(open + 1, dash - open - 1));
+    const double lo = std::stod(label.substr(start, dash - start));
     const double hi = std::stod(label.substr(dash + 1));
-    if (lo > 0 && hi > lo) return dsp::Band{label.substr(0, open), lo, hi};
+    if (lo > 0 && hi > lo) return open == std::string::npos ? dsp::Band::Range(lo, hi) : dsp::Band{label.substr(0, open), lo, hi};
   } catch (const std::exception&) {
   }
   return std::nullopt;

@@ -65,7 +65,7 @@ dsp::Band DefaultResponseBand(const TrackRecord& record) {
   if (!(hi > lo))
     throw InputError(fmt::format("the run resolves no wavelengths in {:g}-{:g} m (spacing {:g} m, longest segment "
                                  "{:.1f} m)", kDefaultMinWavelengthM, kDefaultMaxWavelengthM, spacing, longest));
-  return dsp::Band{fmt::format("{:g}-{:g}m", lo, hi), lo, hi};
+  return dsp::Band::Range(lo, hi);
 }
 
 PreparedInput PrepareInput(const TrackRecord& record, const InputOptions& options) {

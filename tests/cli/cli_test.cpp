@@ -377,6 +377,15 @@ TEST_F(Cli, AnalyzeScoresByTheVehicleResponseAndSectionsListsIt) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("\"response\""), std::string::npos);
   EXPECT_EQ(Run("sections --db " + Db() + " --run 1 --format csv").status, 0);
+  // A band named by its range prints once ("1.5-120 m", not "1.5-120m (1.5-120 m)"), in the
+  // analyze summary and in the findings.
+  r = Run("analyze --db " + Db() + " --run 2" + v + " --line-speed-kmh 300");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("rigid track, 1.5-120 m band"), std::string::npos) << r.out;
+  r = Run("findings --db " + Db() + " --run 1");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("1.5-200 m"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("m (1.5"), std::string::npos) << r.out;
 }
 
 }  // namespace

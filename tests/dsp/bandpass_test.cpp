@@ -33,6 +33,14 @@ TEST(Bandpass, StandardBands) {
   EXPECT_THROW(ParseBand("D4", Channel::kLlLeft), ConfigError);
 }
 
+TEST(Bandpass, LabelsPrintTheRangeOnce) {
+  EXPECT_EQ(StandardBand("D3", Channel::kLlLeft)->Label(), "D3 (70-150 m)");
+  EXPECT_EQ(ParseBand("40:120", Channel::kLlLeft).Label(), "40-120 m");
+  EXPECT_EQ(ParseBand("40:120", Channel::kLlLeft).name, "40-120m");  // the stored name is unchanged
+  EXPECT_EQ(Band::Range(1.5, 200).Label(), "1.5-200 m");
+  EXPECT_EQ((Band{"S110", 55, 220}).Label(), "S110 (55-220 m)");
+}
+
 TEST(Bandpass, GainAtEdgesAndInPassBand) {
   for (const char* name : {"D1", "D2", "D3"}) {
     const Band b = *StandardBand(name, Channel::kLlLeft);

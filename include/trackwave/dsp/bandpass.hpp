@@ -34,7 +34,11 @@ struct Band {
   double min_wavelength_m;   ///< short-wavelength edge
   double max_wavelength_m;   ///< long-wavelength edge
   FilterResponse response = FilterResponse::kSingle;
-  std::string Label() const; ///< e.g. "D3 (70-150 m)"
+  /// For output: a named band with its range, "D3 (70-150 m)"; a band named by its range
+  /// (Range) once, "40-120 m".
+  std::string Label() const;
+  /// A band given by its range, named "40-120m" (the name stored with statistics and findings).
+  static Band Range(double min_wavelength_m, double max_wavelength_m);
 };
 
 /// EN 13848-1 D1 3-25 m, D2 25-70 m, D3 70-150 m (longitudinal level) or 70-200 m (alignment);
