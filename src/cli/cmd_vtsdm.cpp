@@ -269,9 +269,13 @@ void WriteMeasuredHistory(std::ostream& out, const response::MeasuredSimulation&
     const double lo = std::min(s.window_from_m, s.window_to_m), hi = std::max(s.window_from_m, s.window_to_m);
     for (std::size_t k = 0; k < r.acc_z[0].size(); k += stride) {
       const double c = s.from_m + s.direction * s.spacing_m * static_cast<double>(k);
-      out << fmt::format("{},{:.3f},{:.4f},{},{:.6f},{:.6f},{:.6f},{:.6f},{:.4f},{:.5f},{:.5f},{:.4f}\n",
+      // bridged: 1 if a masked sample was bridged at this row or since the previous one, so that
+      // no bridged stretch falls between the rows.
+      bool bridged = false;
+      for (std::size_t i = k >= stride ? k - stride + 1 : 0; i <= k && i < s.bridged.size(); ++i) bridged |= s.bridged[i] != 0;
+      out << fmt::format("{},{:.3f},{:.4f},{},{},{:.6f},{:.6f},{:.6f},{:.6f},{:.4f},{:.5f},{:.5f},{:.4f}\n",
                          s.segment_index + 1, c, s.spacing_m * static_cast<double>(k) / speed_ms,
-                         c >= lo - 1e-9 && c <= hi + 1e-9 ? 1 : 0, r.acc_z[0][k],
+                         c >= lo - 1e-9 && c <= hi + 1e-9 ? 1 : 0, bridged ? 1 : 0, r.acc_z[0][k],
                          r.acc_y[0].empty() ? 0.0 : s.direction * r.acc_y[0][k], r.acc_z[1][k], r.acc_z[2][k],
                          r.min_wheel_load_n[k] * 1e-3, r.q_over_p[k], r.unloading_ratio[k], MToMm(r.rail_deflection_m[k]));
     }

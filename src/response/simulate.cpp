@@ -73,6 +73,7 @@ MeasuredSimulation SimulateRecord(const vtsdm::VehicleParameters& vehicle, const
       s.bridged_samples += ps.bridged[k];
       if (k >= k0 && k < k1) s.bridged_in_window += ps.bridged[k];
     }
+    s.bridged = ps.bridged;
     s.series = vtsdm::SimulateTrackInput(vehicle, ps.input, o);
     s.status = s.series.status;
     s.message = s.series.message;

@@ -5,9 +5,11 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "run_cli.hpp"
@@ -83,6 +85,25 @@ TEST_F(SimulateCli, MeasuredFileGoesThroughPrepareInput) {
             std::string::npos);
   const auto history = trackwave::testing::SlurpFile(dir_ / "h.csv");
   EXPECT_EQ(history.rfind("segment,chainage_m,time_s,in_window,bridged,carbody_acc_z_ms2", 0), 0u) << history.substr(0, 80);
+  {
+    // Every row has a value for each column, and the bridged samples are marked.
+    std::istringstream lines(history);
+    std::string line;
+    std::getline(lines, line);
+    const auto columns = std::count(line.begin(), line.end(), ',');
+    const auto bridged_col = std::count(line.begin(), line.begin() + static_cast<long>(line.find(",bridged,") + 1), ',');
+    int rows = 0, bridged = 0;
+    while (std::getline(lines, line)) {
+      ++rows;
+      ASSERT_EQ(std::count(line.begin(), line.end(), ','), columns) << line;
+      std::istringstream fields(line);
+      std::string f;
+      for (long i = 0; i <= bridged_col; ++i) std::getline(fields, f, ',');
+      bridged += f == "1";
+    }
+    EXPECT_GT(rows, 100);
+    EXPECT_GE(bridged, 1);
+  }
 
   // Masked samples bridged: the wheels do not fall into a 4-5 mm pit where the recording has
   // no data (the old path read them as 0 and gave an unloading ratio about 0.3 higher; the

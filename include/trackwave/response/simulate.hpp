@@ -38,6 +38,7 @@ struct SegmentRun {
   Peak acc_z[3], acc_y[3];  ///< centre, above bogie 1 (leading), above bogie 2
   Peak unloading_ratio, q_over_p, min_wheel_load_n, rail_deflection_m;
   vtsdm::ResponseSeries series;  ///< on the prepared grid, in travel order (lateral in the travel frame)
+  std::vector<unsigned char> bridged;  ///< on the same grid: 1 where a masked input sample was bridged
   double direction = 1;          ///< +1 travel with the chainage
   double spacing_m = 0.25;
 };
