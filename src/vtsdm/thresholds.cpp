@@ -96,6 +96,8 @@ std::string ThresholdOptions::Validate() const {
     if (!(a > 0)) return fmt::format("amplitude {} m: expected > 0", a);
   if (!(allowable_acc_ms2 > 0)) return fmt::format("allowable acceleration {} m/s^2: expected > 0", allowable_acc_ms2);
   if (!(round_step_m > 0)) return fmt::format("rounding step {} m: expected > 0", round_step_m);
+  if (refine_evaluations != 0 && refine_evaluations != 3)
+    return fmt::format("{} refinement runs: expected 0 (none) or 3", refine_evaluations);
   if (waves < 4) return fmt::format("{} waves: expected at least 4 (a_max is taken over the last 3)", waves);
   return simulation.newmark.Validate();
 }
@@ -123,8 +125,31 @@ double OriginFitR2(const std::vector<std::pair<double, double>>& xy, double c) {
 double ParabolaVertex(double x0, double y0, double x1, double y1, double x2, double y2) {
   const double d = (x1 - x0) * (y1 - y2) - (x1 - x2) * (y1 - y0);
   const double n = (x1 - x0) * (x1 - x0) * (y1 - y2) - (x1 - x2) * (x1 - x2) * (y1 - y0);
-  if (!(d > 0)) return std::nan("");  // d > 0 with y1 the largest: concave
+  if (!(d > 0)) return std::nan("");  // concave
   return x1 - 0.5 * n / d;
+}
+
+// The argmax of f over [lo, hi] (f cheap, one peak near the best of a 0.25 m scan): the scan,
+// then golden-section search around its best point to 1 mm.
+double ArgMax(const std::function<double(double)>& f, double lo, double hi) {
+  if (!(hi > lo)) return 0.5 * (lo + hi);
+  const int n = std::max(2, static_cast<int>(std::ceil((hi - lo) / 0.25)));
+  const double dx = (hi - lo) / n;
+  int best = 0;
+  double best_f = f(lo);
+  for (int i = 1; i <= n; ++i)
+    if (const double y = f(lo + i * dx); y > best_f) best = i, best_f = y;
+  double a = lo + std::max(0, best - 1) * dx, b = lo + std::min(n, best + 1) * dx;
+  const double g = 0.5 * (std::sqrt(5.0) - 1);
+  double c = b - g * (b - a), d = a + g * (b - a), fc = f(c), fd = f(d);
+  while (b - a > 1e-3) {
+    if (fc > fd) {
+      b = d, d = c, fd = fc, c = b - g * (b - a), fc = f(c);
+    } else {
+      a = c, c = d, fc = fd, d = a + g * (b - a), fd = f(d);
+    }
+  }
+  return 0.5 * (a + b);
 }
 
 }  // namespace
@@ -192,7 +217,7 @@ ThresholdResult ComputeThresholds(const VehicleParameters& vehicle, const Thresh
     return value;
   };
   // Run lengths [s] for the pool's order: the sweeps first (the rest waits for them), then the
-  // refinements (a chain of runs each), then the amplitude runs; the longest first within each.
+  // refinements, then the amplitude runs; the longest first within each.
   JobPool pool;
   auto duration = [&](std::size_t s, double wavelength) { return o.waves * wavelength / o.speeds_ms[s]; };
   constexpr double kSweep = 3e6, kRefine = 2e6, kAmplitude = 1e6;
@@ -277,51 +302,44 @@ ThresholdResult ComputeThresholds(const VehicleParameters& vehicle, const Thresh
     if (runs.empty() && amplitude_in_flight[s] == 0) amplitude_batch_done(s);
   };
 
-  // 3. The sensitive wavelength refined between the grid points around it: successive
-  //    parabolic interpolation on the bracket (lo, best, hi), which always holds the largest
-  //    value in its middle; stops when the step is below 0.1 m. One job: each run needs the last.
-  auto refine = [&](std::size_t s, std::size_t best) {
-    auto& row = result.rows[s];
-    std::array<std::pair<double, double>, 3> b;
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      const auto& lo = result.sweep[s * nl + best - 1];
-      const auto& hi = result.sweep[s * nl + best + 1];
-      b = {{{lo.wavelength_m, lo.a_max_ms2}, {row.sensitive_wavelength_m, row.a_max_ms2}, {hi.wavelength_m, hi.a_max_ms2}}};
+  // 3. The sensitive wavelength refined between the grid points around it. The protocol's a_max
+  //    peaks within 0.2 m of where the steady response does (docs/commands.md), but far more
+  //    sharply than a parabola through grid points 10 m apart. So: lambda0 = the steady peak
+  //    between the grid neighbours (cheap), three runs at lambda0 - h, lambda0 and lambda0 + h
+  //    (in parallel), and the vertex of the parabola through them.
+  constexpr double kRefineStep = 0.5;  // h [m]: the peak is about 6 m wide at half height
+  std::vector<std::array<double, 3>> refine_runs(ns);
+  std::vector<int> refine_in_flight(ns, 0);
+  auto refine_finish = [&](std::size_t s, double x0) {  // under the lock, the three runs done
+    const double h = kRefineStep;
+    const auto& y = refine_runs[s];
+    double estimate = x0;
+    if (!std::isnan(y[0]) && !std::isnan(y[1]) && !std::isnan(y[2])) {
+      const double vertex = ParabolaVertex(x0 - h, y[0], x0, y[1], x0 + h, y[2]);
+      if (!std::isnan(vertex)) estimate = std::clamp(vertex, x0 - 2 * h, x0 + 2 * h);  // the parabola holds near its points
+    } else {
+      estimate = result.rows[s].sensitive_wavelength_m;  // a run did not converge: the grid value, as without refinement
     }
-    double estimate = b[1].first;
-    int used = 0;
-    for (int k = 0; k < o.refine_evaluations; ++k) {
-      const double x = ParabolaVertex(b[0].first, b[0].second, b[1].first, b[1].second, b[2].first, b[2].second);
-      if (std::isnan(x) || !(x > b[0].first && x < b[2].first)) break;
-      estimate = x;
-      if (std::abs(x - b[1].first) < 0.1) break;
-      const double y = a_max(s, x, o.sweep_amplitude_m);
-      ++used;
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        report(0, true);
-      }
-      if (std::isnan(y)) break;
-      if (y > b[1].second) {
-        if (x < b[1].first) b = {b[0], {x, y}, b[1]};
-        else b = {b[1], {x, y}, b[2]};
-      } else if (x < b[1].first) {
-        b[0] = {x, y};
-      } else {
-        b[2] = {x, y};
-      }
-    }
-    const double last = ParabolaVertex(b[0].first, b[0].second, b[1].first, b[1].second, b[2].first, b[2].second);
+    result.rows[s].sensitive_wavelength_continuous_m = std::round(estimate * 10) / 10;
+  };
+  auto refine = [&](std::size_t s, double lo, double hi) {  // a job: lambda0, then the three runs
+    const double v = o.speeds_ms[s], h = kRefineStep;
+    const double x0 = ArgMax([&](double x) { return steady(v, x); }, lo + h, hi - h);
     std::lock_guard<std::mutex> lock(mutex);
-    report(used - o.refine_evaluations, false);  // the evaluations not needed leave the plan
-    row.sensitive_wavelength_continuous_m =
-        std::round((std::isnan(last) || !(last > b[0].first && last < b[2].first) ? estimate : last) * 10) / 10;
+    refine_in_flight[s] = 3;
+    for (int k = 0; k < 3; ++k)
+      pool.Add(kRefine + duration(s, x0), [&, s, k, x0, h] {
+        const double y = a_max(s, x0 + (k - 1) * h, o.sweep_amplitude_m);
+        std::lock_guard<std::mutex> guard(mutex);
+        refine_runs[s][k] = y;
+        report(0, true);
+        if (--refine_in_flight[s] == 0) refine_finish(s, x0);
+      });
   };
 
   // 2. The wavelength sweep at the fixed amplitude, batch by batch per speed: the steady peak
-  //    and its neighbours first; then, while any, the points that can still beat the largest
-  //    a_max so far (prune) and the argmax's neighbours. Then the grid argmax.
+  //    first; then, while any, the points that can still beat the largest a_max so far (every
+  //    point without pruning). Then the grid argmax.
   auto sweep_done = [&](std::size_t s) {  // under the lock
     std::size_t best = nl;
     for (std::size_t i = 0; i < nl; ++i) {
@@ -344,11 +362,12 @@ ThresholdResult ComputeThresholds(const VehicleParameters& vehicle, const Thresh
         w.push_back(fmt::format("{:.0f} km/h: the run at {:g} m, next to the sensitive wavelength, did not converge: "
                                 "the sensitive wavelength may be wrong", units::MsToKmh(row.speed_ms),
                                 result.sweep[s * nl + i].wavelength_m));
-    const bool refinable = o.refine_evaluations > 0 && best > 0 && best < nl - 1 &&
-                           result.sweep[s * nl + best - 1].converged && result.sweep[s * nl + best + 1].converged;
+    const bool refinable = o.refine_evaluations > 0 && best > 0 && best < nl - 1;
     if (!refinable) report(-o.refine_evaluations, false);  // planned at the start
-    if (refinable)
-      pool.Add(kRefine + o.refine_evaluations * duration(s, row.sensitive_wavelength_m), [&, s, best] { refine(s, best); });
+    if (refinable) {
+      const double lo = result.sweep[s * nl + best - 1].wavelength_m, hi = result.sweep[s * nl + best + 1].wavelength_m;
+      pool.Add(kRefine + 3 * duration(s, row.sensitive_wavelength_m), [&, s, lo, hi] { refine(s, lo, hi); });
+    }
     row.amplitude_sweep.assign(na, {0.0, std::nan("")});
     for (std::size_t k = 0; k < na; ++k) row.amplitude_sweep[k].first = o.amplitudes_m[k];
     queue_amplitudes(s, first_amplitudes, true);
@@ -363,10 +382,9 @@ ThresholdResult ComputeThresholds(const VehicleParameters& vehicle, const Thresh
     std::vector<std::size_t> batch;
     for (std::size_t i = 0; i < nl; ++i) {
       if (p[i].simulated) continue;
-      const bool neighbour = best < nl && (i + 1 == best || i == best + 1);
       const bool can_win = !prune || (p[i].steady_a_max_ms2 >= o.prune_fraction * peak &&
                                       (best == nl || o.transient_bound * p[i].steady_a_max_ms2 >= p[best].a_max_ms2));
-      if (neighbour || can_win) batch.push_back(i);
+      if (can_win) batch.push_back(i);
     }
     if (batch.empty()) sweep_done(s);
     else queue_sweep(s, batch);
@@ -394,7 +412,7 @@ ThresholdResult ComputeThresholds(const VehicleParameters& vehicle, const Thresh
       const std::size_t peak = steady_peak[s];
       std::vector<std::size_t> first;
       if (prune) {
-        for (std::size_t i = peak > 0 ? peak - 1 : 0; i <= std::min(nl - 1, peak + 1); ++i) first.push_back(i);
+        first.push_back(peak);
       } else {
         for (std::size_t i = 0; i < nl; ++i) first.push_back(i);
       }

@@ -42,7 +42,7 @@ TEST(Thresholds, MonotoneAmplitudeNeverIncreasesWithSpeed) {
 
 TEST(Thresholds, RefinedSensitiveWavelengthIsTheSteadyPeak) {
   // Steady protocol: the refined wavelength is the peak of the frequency response, found here
-  // by a 0.05 m scan; 0.5 m is well inside the 10 m grid and what 3 parabolic steps reach.
+  // by a 0.05 m scan; 0.1 m: the output's rounding (0.05) and the scan's step.
   auto o = Steady({250, 350});
   const auto vehicle = Crh380();
   const auto t = ComputeThresholds(vehicle, o);
@@ -52,9 +52,41 @@ TEST(Thresholds, RefinedSensitiveWavelengthIsTheSteadyPeak) {
       const double a = VerticalAccelerationPerAmplitude(vehicle, row.speed_ms, l);
       if (a > best) best = a, best_l = l;
     }
-    EXPECT_NEAR(row.sensitive_wavelength_continuous_m, best_l, 0.5) << units::MsToKmh(row.speed_ms);
+    EXPECT_NEAR(row.sensitive_wavelength_continuous_m, best_l, 0.1) << units::MsToKmh(row.speed_ms);
     EXPECT_LT(std::abs(row.sensitive_wavelength_continuous_m - row.sensitive_wavelength_m), 5.0 + 1e-9);
   }
+}
+
+TEST(Thresholds, RefinedSensitiveWavelengthIsTheProtocolsPeak) {
+  // Paper protocol on rigid rails (fast): the refined wavelength is the vertex of the 10-wave
+  // a_max found by a 0.25 m scan around it. 0.1 m: the output's rounding (0.05) and the
+  // parabola through the scan's three best points (0.05 at most on this peak, 6 m wide at half
+  // height). And it is not the grid point: the refinement did something. At 210 km/h the
+  // earlier search (successive parabolic interpolation from the grid points) gave 64.0 m here.
+  ThresholdOptions o;
+  o.speeds_ms = {units::KmhToMs(210)};
+  for (double l = 40; l <= 200; l += 10) o.wavelengths_m.push_back(l);
+  o.amplitudes_m = {1e-3, 2e-3};
+  const auto vehicle = Crh380();
+  const auto t = ComputeThresholds(vehicle, o);
+  const double refined = t.rows[0].sensitive_wavelength_continuous_m;
+  EXPECT_GT(std::abs(refined - t.rows[0].sensitive_wavelength_m), 0.2);
+  SimulationOptions so;
+  so.speed_ms = o.speeds_ms[0];
+  so.record_every_s = 1.0;
+  so.on_sample = [](const SimulationSample&) {};
+  std::vector<std::pair<double, double>> scan;
+  for (double l = refined - 2; l <= refined + 2 + 1e-9; l += 0.25)
+    scan.emplace_back(l, SimulateSine(vehicle, SineExcitation{l, o.sweep_amplitude_m, o.waves}, so).max_carbody_acc_ms2);
+  std::size_t k = 1;
+  for (std::size_t i = 1; i + 1 < scan.size(); ++i)
+    if (scan[i].second > scan[k].second) k = i;
+  const auto [x0, y0] = scan[k - 1];
+  const auto [x1, y1] = scan[k];
+  const auto [x2, y2] = scan[k + 1];
+  const double vertex = x1 - 0.5 * ((x1 - x0) * (x1 - x0) * (y1 - y2) - (x1 - x2) * (x1 - x2) * (y1 - y0)) /
+                                 ((x1 - x0) * (y1 - y2) - (x1 - x2) * (y1 - y0));
+  EXPECT_NEAR(refined, vertex, 0.1);
 }
 
 TEST(Thresholds, PrunedSweepGivesTheFullSweepsRow) {

@@ -47,8 +47,9 @@ struct ThresholdOptions {
   /// differs over those by more than this fraction, a run did not converge, or k between those
   /// ratios could round the management amplitude differently. 0 = every amplitude.
   double amplitude_tolerance = 1e-3;
-  /// Extra evaluations (successive parabolic interpolation) that refine the sensitive
-  /// wavelength between the grid points around the argmax; 0 = none.
+  /// Runs that refine the sensitive wavelength between the grid points around the argmax, at
+  /// the steady peak and 0.5 m either side (docs/commands.md, "Refined sensitive wavelength"):
+  /// 0 = no refinement, or 3.
   int refine_evaluations = 3;
   /// Called after each evaluation (from worker threads, serialised): runs done, runs planned
   /// (the plan grows when the pruned sweep or the amplitude sweep needs more runs, and shrinks
