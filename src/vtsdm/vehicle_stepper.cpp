@@ -168,67 +168,70 @@ void VehicleStepper::Residual(const Context& c, const WheelVector& rail_height, 
 // wheels. Eliminating dq = g + H f_v - W dz_l (g = A^-1 r_v) and dz leaves 16 equations in f:
 //   (I + [Kt T_v; T_l]) f = [Kt (r_zv - Jz g + G2 r_zl); Fl g + G4 r_zl],
 //   T_v = C_v + [G1 0] + G2 C_l,  T_l = G4 C_l - [G3 0]
-// (C_v, C_l the compliance's vertical and lateral rows). T_v, T_l change with the compliance
-// (once per step), the 16 x 16 matrix with the tangents (every iteration: exact Newton, about
-// 3 iterations per step; a modified iteration that kept it over a step was slower, its linear
-// convergence costing more iterations than the factorisations it saved).
+// (C_v, C_l the compliance's vertical and lateral rows). Of the 16 x 16 matrix only the
+// vertical rows change with the tangents: with T_v = [T_vv T_vl], T_l = [T_lv T_ll] and
+// D = I + T_ll, f_l = D^-1 (rhs_l - T_lv f_v) and
+//   (I + Kt X) f_v = rhs_v - Kt T_vl D^-1 rhs_l,   X = T_vv - T_vl D^-1 T_lv.
+// D and X change with the compliance (once per step), I + Kt X with the tangents: an 8 x 8
+// factorisation per iteration (exact Newton, about 3 iterations per step; a modified iteration
+// that kept the matrix over a step was slower, its linear convergence costing more iterations
+// than the factorisations it saved). On rigid rails r_z = 0, dz = 0 and f_l does not enter dq:
+// X = G1 and the lateral rows are skipped.
 void VehicleStepper::PrepareContactIteration(const Context& c, const RailResponse& rails) {
-  tv_.setZero();
-  tl_.setZero();
-  if (!rails.rigid) {
-    tv_ = rails.compliance.topRows<kWheels>();
-    if (c.lateral) {
-      tv_.noalias() += c.g2 * rails.compliance.bottomRows<kWheels>();
-      tl_.noalias() = c.g4 * rails.compliance.bottomRows<kWheels>();
-    }
-  }
-  tv_.leftCols<kWheels>() += c.g1;
-  if (c.lateral) tl_.leftCols<kWheels>() -= c.g3;
+  coupled_ = c.lateral && !rails.rigid;
+  x_ = c.g1;
+  if (rails.rigid) return;
+  using Block = Eigen::Matrix<double, kWheels, kWheels>;
+  const auto cv = rails.compliance.topRows<kWheels>();
+  x_ += cv.leftCols<kWheels>();
+  tvl_ = cv.rightCols<kWheels>();
+  if (!coupled_) return;
+  const auto cl = rails.compliance.bottomRows<kWheels>();
+  x_.noalias() += c.g2 * cl.leftCols<kWheels>();
+  tvl_.noalias() += c.g2 * cl.rightCols<kWheels>();
+  Block tlv = -c.g3, d = Block::Identity();
+  tlv.noalias() += c.g4 * cl.leftCols<kWheels>();
+  d.noalias() += c.g4 * cl.rightCols<kWheels>();
+  lateral_lu_.compute(d);
+  dinv_tlv_ = lateral_lu_.solve(tlv);
+  x_.noalias() -= tvl_ * dinv_tlv_;
 }
 
-void VehicleStepper::FactoriseContactIteration(bool rigid) {
-  if (rigid) {
-    // dz = 0 and dz_l = 0: only f_v enters dq, from (I + Kt G1) f_v = -Kt Jz g.
-    vertical_matrix_.setIdentity();
-    for (int j = 0; j < kWheels; ++j) vertical_matrix_.row(j) += kt_[j] * tv_.row(j).head<kWheels>();
-    vertical_lu_.compute(vertical_matrix_);
-    return;
-  }
-  contact_matrix_.setIdentity();
-  for (int j = 0; j < kWheels; ++j) contact_matrix_.row(j) += kt_[j] * tv_.row(j);
-  contact_matrix_.bottomRows<kWheels>() += tl_;
-  contact_lu_.compute(contact_matrix_);
+void VehicleStepper::FactoriseContactIteration() {
+  vertical_matrix_.setIdentity();
+  for (int j = 0; j < kWheels; ++j) vertical_matrix_.row(j) += kt_[j] * x_.row(j);
+  vertical_lu_.compute(vertical_matrix_);
 }
 
 void VehicleStepper::ContactIteration(const Context& c, const RailResponse& rails) {
   y_.noalias() = c.a_inverse * rv_;  // g
-  // On rigid rails r_z = 0 and f_l does not enter dq: the lateral rows are skipped.
-  WheelVector rl = WheelVector::Zero(), fl_g = WheelVector::Zero(), g4_rl = WheelVector::Zero();
-  if (c.lateral && !rails.rigid) {
-    rl.noalias() = c.g2 * rz_.tail<kWheels>();
-    g4_rl.noalias() = c.g4 * rz_.tail<kWheels>();
+  WheelVector rhs_v;
+  for (int j = 0; j < kWheels; ++j) rhs_v(j) = rz_(j) - jz_rows_[j].Dot(y_);
+  if (coupled_) {
+    WheelVector rhs_l = c.g4 * rz_.tail<kWheels>();
     for (int j = 0; j < kWheels; ++j)
-      fl_g(j) = c.fq(kWheels + j, ws_y_[j]) * y_(ws_y_[j]) + c.fq(kWheels + j, ws_psi_[j]) * y_(ws_psi_[j]);
+      rhs_l(j) += c.fq(kWheels + j, ws_y_[j]) * y_(ws_y_[j]) + c.fq(kWheels + j, ws_psi_[j]) * y_(ws_psi_[j]);
+    rhs_v.noalias() += c.g2 * rz_.tail<kWheels>();
+    const WheelVector w = lateral_lu_.solve(rhs_l);
+    rhs_v.noalias() -= tvl_ * w;
+    for (int j = 0; j < kWheels; ++j) rhs_v(j) *= kt_[j];
+    f_.head<kWheels>() = vertical_lu_.solve(rhs_v);
+    f_.tail<kWheels>() = w;
+    f_.tail<kWheels>().noalias() -= dinv_tlv_ * f_.head<kWheels>();
+  } else {
+    for (int j = 0; j < kWheels; ++j) rhs_v(j) *= kt_[j];
+    f_.head<kWheels>() = vertical_lu_.solve(rhs_v);
+    f_.tail<kWheels>().setZero();
   }
-  for (int j = 0; j < kWheels; ++j) {
-    t_(j) = kt_[j] * (rz_(j) - jz_rows_[j].Dot(y_) + rl(j));
-    t_(kWheels + j) = fl_g(j) + g4_rl(j);
-  }
-  if (rails.rigid) {
-    f_.head<kWheels>() = vertical_lu_.solve(t_.head<kWheels>());
-    y_.noalias() += c.h * f_.head<kWheels>();
-    d_ -= y_;
-    q_ = q_n_ + d_;
-    return;
-  }
-  f_ = contact_lu_.solve(t_);
-  dz_ = rz_;
-  dz_.noalias() -= rails.compliance * f_;
   y_.noalias() += c.h * f_.head<kWheels>();
-  if (c.lateral) y_.noalias() -= c.w * dz_.tail<kWheels>();
+  if (!rails.rigid) {
+    dz_ = rz_;
+    dz_.noalias() -= rails.compliance * f_;
+    if (c.lateral) y_.noalias() -= c.w * dz_.tail<kWheels>();
+    z_ -= dz_;
+  }
   d_ -= y_;
   q_ = q_n_ + d_;
-  z_ -= dz_;
 }
 
 bool VehicleStepper::Solve(const Context& c, const WheelVector& rail_height, const VehicleVector& external,
@@ -242,7 +245,7 @@ bool VehicleStepper::Solve(const Context& c, const WheelVector& rail_height, con
       return true;
     if (c.inertia) {
       if (iterations_ == 1) PrepareContactIteration(c, rails);
-      FactoriseContactIteration(rails.rigid);
+      FactoriseContactIteration();
       ContactIteration(c, rails);
       continue;
     }

@@ -111,7 +111,7 @@ class VehicleStepper {
   // The contact-space iteration: its per-step blocks T_v, T_l (from the compliance), its matrix
   // (from the current contact tangents) and one update of (q, z).
   void PrepareContactIteration(const Context& c, const RailResponse& rails);
-  void FactoriseContactIteration(bool rigid);
+  void FactoriseContactIteration();
   void ContactIteration(const Context& c, const RailResponse& rails);
   // Newton on (q, z) from the current iterate; returns converged.
   bool Solve(const Context& c, const WheelVector& rail_height, const VehicleVector& external, const RailResponse& rails,
@@ -144,11 +144,10 @@ class VehicleStepper {
   bool history_ = false;
   WheelLoads p_{}, kt_{}, lateral_push_{};
   WheelVector lateral_load_;
-  Eigen::Matrix<double, kWheels, kRailUnknowns> tv_, tl_;
-  RailMatrix contact_matrix_;
-  Eigen::PartialPivLU<RailMatrix> contact_lu_;
-  Eigen::Matrix<double, kWheels, kWheels> vertical_matrix_;  // rigid rails: the f_v block alone
-  Eigen::PartialPivLU<Eigen::Matrix<double, kWheels, kWheels>> vertical_lu_;
+  // The contact-space iteration's per-step blocks (vehicle_stepper.cpp) and factorisations.
+  Eigen::Matrix<double, kWheels, kWheels> x_, tvl_, dinv_tlv_, vertical_matrix_;
+  Eigen::PartialPivLU<Eigen::Matrix<double, kWheels, kWheels>> lateral_lu_, vertical_lu_;
+  bool coupled_ = false;  // lateral rows in the iteration (creep forces on flexible rails)
   using Full = Eigen::Matrix<double, kVehicleDofs + kRailUnknowns, kVehicleDofs + kRailUnknowns>;
   Full jac_;
   Eigen::PartialPivLU<Full> full_lu_;
