@@ -408,6 +408,8 @@ ThresholdResult ComputeThresholds(const VehicleParameters& vehicle, const Thresh
   };
   {
     std::lock_guard<std::mutex> lock(mutex);
+    // The plan: every speed's refinement and first amplitude runs, then its sweep's first batch.
+    planned = static_cast<std::ptrdiff_t>(ns) * (o.refine_evaluations + static_cast<std::ptrdiff_t>(first_amplitudes.size()));
     for (std::size_t s = 0; s < ns; ++s) {
       const std::size_t peak = steady_peak[s];
       std::vector<std::size_t> first;
@@ -417,7 +419,6 @@ ThresholdResult ComputeThresholds(const VehicleParameters& vehicle, const Thresh
         for (std::size_t i = 0; i < nl; ++i) first.push_back(i);
       }
       queue_sweep(s, first);
-      report(o.refine_evaluations + static_cast<std::ptrdiff_t>(first_amplitudes.size()), false);
     }
   }
   pool.Run(o.threads);
