@@ -39,7 +39,7 @@ struct ThresholdOptions {
   /// neighbours always are (the refinement needs them). docs/commands.md, "Pruned sweep".
   double prune_fraction = 0.2;
   /// The largest a_max / steady response a 10-wave sine's entry transient gives at any grid
-  /// point (1.75 measured over 40-200 m at 200-400 km/h for the CRH380, docs/commands.md): a
+  /// point (1.71 measured over 40-200 m at 200-400 km/h for the CRH380, docs/commands.md): a
   /// point whose steady response times this is below a simulated a_max cannot be the argmax.
   double transient_bound = 2.0;
   /// Paper protocol: the amplitude sweep first simulates only its smallest and largest
