@@ -2,12 +2,11 @@
 // The time engine over a prepared track input (response_model.hpp): the rails between samples
 // by a natural cubic spline (C2: no kinks, no curvature steps), the full nonlinear model run by
 // the rigid or flexible stepper, the outputs resampled onto the input's grid at the carbody
-// centre (accelerations interpolated, wheel outputs peak-held).
+// centre.
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <memory>
 
 #include "engines.hpp"
@@ -101,15 +100,6 @@ ResponseSeries SimulateTrackInput(const VehicleParameters& vehicle, const RailIn
          s.sensor_acc_y_ms2[0], s.sensor_acc_y_ms2[1], s.max_unloading_ratio, s.max_q_over_p, s.min_wheel_load_n,
          s.rail_deflection_m};
   };
-  // The wheel outputs are extremes: a grid point also holds the extreme over every step whose
-  // carbody centre lies within half a sample of it (peak-hold), so that a wheel-load peak
-  // between two grid points (the 45 Hz P2 oscillation lasts 2 samples of 0.25 m at 350 km/h)
-  // is not lost and the maxima do not depend on the sample spacing.
-  constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();
-  std::vector<double> hold_unloading(n, kUnset), hold_q_over_p(n, kUnset), hold_min_load(n, kUnset),
-      hold_deflection(n, kUnset);
-  auto hold_max = [](double& held, double v) { held = std::isnan(held) ? v : std::max(held, v); };
-  auto hold_min = [](double& held, double v) { held = std::isnan(held) ? v : std::min(held, v); };
   std::array<double, kFields> prev{}, cur{};
   double u_prev = spec.lead_start_m - x_lead;
   std::size_t next = 0;
@@ -120,14 +110,6 @@ ResponseSeries SimulateTrackInput(const VehicleParameters& vehicle, const RailIn
   o.on_sample = [&](const SimulationSample& s) {
     const double u = s.lead_position_m - x_lead;
     fields(s, cur);
-    const double cell = std::round(u / h);
-    if (cell >= 0 && cell < static_cast<double>(n)) {
-      const auto k = static_cast<std::size_t>(cell);
-      hold_max(hold_unloading[k], s.max_unloading_ratio);
-      hold_max(hold_q_over_p[k], s.max_q_over_p);
-      hold_min(hold_min_load[k], s.min_wheel_load_n);
-      hold_max(hold_deflection[k], s.rail_deflection_m);
-    }
     if (!have_prev) {
       prev = cur;
       u_prev = u;
@@ -147,12 +129,6 @@ ResponseSeries SimulateTrackInput(const VehicleParameters& vehicle, const RailIn
     u_prev = u;
   };
   const SimulationResult r = detail::Run(vehicle, spec, o);
-  for (std::size_t k = 0; k < n; ++k) {
-    if (!std::isnan(hold_unloading[k])) out.unloading_ratio[k] = std::max(out.unloading_ratio[k], hold_unloading[k]);
-    if (!std::isnan(hold_q_over_p[k])) out.q_over_p[k] = std::max(out.q_over_p[k], hold_q_over_p[k]);
-    if (!std::isnan(hold_min_load[k])) out.min_wheel_load_n[k] = std::min(out.min_wheel_load_n[k], hold_min_load[k]);
-    if (!std::isnan(hold_deflection[k])) out.rail_deflection_m[k] = std::max(out.rail_deflection_m[k], hold_deflection[k]);
-  }
   out.status = r.status;
   out.message = r.message;
   out.steps = r.steps;

@@ -40,8 +40,6 @@ struct ResponseSeries {
   /// Carbody acceleration [m/s^2], vertical (z up) and lateral (y left), at the centre and above
   /// bogie 1 (front) and bogie 2, at the height of the centre of gravity.
   std::array<std::vector<double>, 3> acc_z, acc_y;
-  /// Wheel outputs, time engine: sample k holds the extreme over the time steps with the carbody
-  /// centre within half a sample of u = k h (peak-hold), so no peak between samples is lost.
   std::vector<double> unloading_ratio;   ///< max over the wheels of (P0 - P) / P0
   std::vector<double> q_over_p;          ///< max over the wheels of |Q| / P
   std::vector<double> min_wheel_load_n;
