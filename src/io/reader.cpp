@@ -537,22 +537,52 @@ class TableParser {
   bool fast_rows_ = false;
 };
 
-// Linear interpolation of channel values onto a uniform grid; NaN wherever a neighbour is NaN.
-std::vector<double> ResampleLinear(const std::vector<double>& x, const std::vector<double>& y,
-                                   double x0, double dx, std::size_t n) {
-  std::vector<double> out(n);
-  std::size_t j = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    double xi = x0 + dx * static_cast<double>(i);
-    while (j + 1 < x.size() && x[j + 1] < xi) ++j;
-    if (j + 1 >= x.size()) {
-      out[i] = std::abs(xi - x.back()) < 1e-9 ? y.back() : kNaN;
+// Channel values onto a uniform grid by a natural cubic spline through each run of valid
+// samples (C2: a linear interpolation would put a kink in the rail at every source sample, which
+// the vehicle model feels as a wheel-force spike, and would flatten short waves between the
+// samples: a 3 m wave sampled at 0.5 m by 13 % at the midpoints). NaN wherever a neighbour is NaN.
+// A straight line stays exactly straight.
+std::vector<double> ResampleCubic(const std::vector<double>& x, const std::vector<double>& y,
+                                  double x0, double dx, std::size_t n) {
+  std::vector<double> out(n, kNaN);
+  std::vector<double> m, c, d;
+  std::size_t i = 0;  // next grid point
+  for (std::size_t a = 0; a < x.size();) {
+    if (!std::isfinite(y[a])) {
+      ++a;
       continue;
     }
-    double w = (xi - x[j]) / (x[j + 1] - x[j]);
-    if (w <= 1e-12) out[i] = y[j];
-    else if (w >= 1.0 - 1e-12) out[i] = y[j + 1];
-    else out[i] = y[j] + w * (y[j + 1] - y[j]);  // NaN propagates
+    std::size_t b = a + 1;  // run [a, b) of finite samples
+    while (b < x.size() && std::isfinite(y[b])) ++b;
+    // Second derivatives m_k of the natural spline: h_{k-1} m_{k-1} + 2 (h_{k-1} + h_k) m_k +
+    // h_k m_{k+1} = 6 (slope_k - slope_{k-1}), m = 0 at the run's ends (Thomas algorithm).
+    const std::size_t len = b - a;
+    m.assign(len, 0.0);
+    c.assign(len, 0.0);
+    d.assign(len, 0.0);
+    for (std::size_t k = 1; k + 1 < len; ++k) {
+      const double h0 = x[a + k] - x[a + k - 1], h1 = x[a + k + 1] - x[a + k];
+      const double rhs = 6 * ((y[a + k + 1] - y[a + k]) / h1 - (y[a + k] - y[a + k - 1]) / h0);
+      const double denom = 2 * (h0 + h1) - h0 * c[k - 1];
+      c[k] = h1 / denom;
+      d[k] = (rhs - h0 * d[k - 1]) / denom;
+    }
+    for (std::size_t k = len - 1; k-- > 1;) m[k] = d[k] - c[k] * m[k + 1];
+    std::size_t j = a;
+    for (; i < n; ++i) {
+      const double xi = x0 + dx * static_cast<double>(i);
+      if (xi < x[a] - 1e-9) continue;  // before the run: a neighbour is NaN
+      if (xi > x[b - 1] + 1e-9) break;
+      while (j + 2 < b && x[j + 1] < xi) ++j;
+      if (len == 1) {
+        out[i] = y[a];
+        continue;
+      }
+      const double h = x[j + 1] - x[j];
+      const double t = std::clamp((xi - x[j]) / h, 0.0, 1.0), s = 1 - t;
+      out[i] = s * y[j] + t * y[j + 1] + h * h / 6 * ((s * s * s - s) * m[j - a] + (t * t * t - t) * m[j + 1 - a]);
+    }
+    a = b;
   }
   return out;
 }
@@ -737,16 +767,18 @@ TrackRecord BuildRecord(RawTable t, const RepairOptions& options) {
       for (auto& [c, v] : t.values) {
         std::vector<double> y(count);
         for (std::size_t q = q0; q < k; ++q) y[q - q0] = v[row(q)];
-        seg.channels[c] = ResampleLinear(x, y, x0, dx, m);
+        seg.channels[c] = ResampleCubic(x, y, x0, dx, m);
       }
       resampled_rows += static_cast<long long>(count);
     }
     rec.segments.push_back(std::move(seg));
   }
   if (resampled_rows)
-    rec.repairs.push_back({"resampled", resampled_rows,
-                           fmt::format("uneven spacing ({:.4g} to {:.4g} m) resampled linearly to {} m",
-                                       min_step, max_step, dx)});
+    rec.repairs.push_back(
+        {"resampled", resampled_rows,
+         max_step - min_step <= 1e-3 * max_step
+             ? fmt::format("spacing {:.4g} m resampled to {} m (cubic spline)", max_step, dx)
+             : fmt::format("uneven spacing ({:.4g} to {:.4g} m) resampled to {} m (cubic spline)", min_step, max_step, dx)});
   if (rec.segments.empty())
     throw InputError(fmt::format("{}: no segment of two or more samples after validation", t.origin));
   return rec;

@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cstdio>
 #include <fstream>
@@ -153,6 +154,35 @@ TEST(Reader, UnevenSpacingIsResampledLinearly) {
   bool resampled = false;
   for (const auto& r : rec.repairs) resampled |= r.kind == "resampled";
   EXPECT_TRUE(resampled);
+}
+
+TEST(Reader, OtherSpacingIsResampledSmoothly) {
+  // A 3 m wave (1 mm) recorded at 0.5 m, onto the 0.25 m grid. A linear resampling flattened
+  // it between the samples by up to 13 % (1 - cos(30 deg)) and put a kink at every sample;
+  // the cubic spline keeps the midpoints within 2.5 % of the wave (the spline's error at 6
+  // samples to the wavelength is 1.6 %). One masked sample stays masked, with the grid points
+  // on either side of it; the rest is finite.
+  std::string text = "chainage_m,ll_left_mm\n";
+  const double lambda = 3.0;
+  for (int i = 0; i <= 200; ++i) {
+    const double x = 0.5 * i;
+    text += fmt::format("{:.2f},{}\n", x, i == 150 ? std::string("ERR") : fmt::format("{:.6f}", std::sin(2 * M_PI * x / lambda)));
+  }
+  const auto rec = ReadCanonical(text);
+  ASSERT_EQ(rec.segments.size(), 1u);
+  const auto& s = rec.segments[0];
+  EXPECT_DOUBLE_EQ(s.spacing_m, 0.25);
+  ASSERT_EQ(s.size(), 401u);
+  const auto& v = s.channels.at(Channel::kLlLeft);
+  double worst = 0;
+  for (std::size_t i = 20; i < 280; ++i) worst = std::max(worst, std::abs(v[i] - 1e-3 * std::sin(2 * M_PI * 0.25 * i / lambda)));
+  EXPECT_LT(worst, 0.025e-3);
+  for (std::size_t i = 0; i < v.size(); ++i) EXPECT_EQ(std::isnan(v[i]), i >= 299 && i <= 301) << i;
+  for (const auto& r : rec.repairs) {
+    if (r.kind == "resampled") {
+      EXPECT_EQ(r.detail, "spacing 0.5 m resampled to 0.25 m (cubic spline)");
+    }
+  }
 }
 
 TEST(Reader, GapsSplitSegmentsWithoutInterpolation) {
