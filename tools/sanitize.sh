@@ -9,6 +9,9 @@ cd "$here"
 tools/setup.sh >/dev/null  # the Debian packages (and the normal build, which the suite does not use)
 build=build-sanitize
 export CCACHE_BASEDIR="$here"
+# -g1 would put the working directory into ccache's key: without this, a clone elsewhere (CI)
+# would rebuild everything. The stack traces keep their file names and lines.
+export CCACHE_NOHASHDIR=1
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DTRACKWAVE_SANITIZE=ON \
   -DTRACKWAVE_BENCHMARKS=OFF >/dev/null
 cmake --build "$build" -j "$(nproc)"

@@ -490,6 +490,7 @@ int RunSimulate(const std::vector<std::string>& args, Context& ctx) {
                    {"max_unloading_ratio", num(r.max_unloading_ratio)},
                    {"min_wheel_load_kn", num(r.min_wheel_load_n * 1e-3)},
                    {"max_rail_deflection_mm", num(MToMm(r.max_rail_deflection_m))},
+                   {"max_wheelset_lateral_mm", MToMm(r.max_wheelset_lateral_m)},
                    {"maxima_window",
                     {{"max_carbody_acc_ms2",
                       {{"lead_wheelset_m", {r.max_carbody_acc_window_start_m, r.max_carbody_acc_window_end_m}},

@@ -69,7 +69,8 @@ const std::vector<detail::Field<V>>& VehicleSchema() {
         {"hertz_constant_m_per_n23", &V::hertz_constant},
         {"equivalent_conicity", &V::equivalent_conicity},
         {"rail_crown_radius_m", &V::rail_crown_radius_m},
-        {"wheel_transverse_radius_m", &V::wheel_transverse_radius_m}};
+        {"wheel_transverse_radius_m", &V::wheel_transverse_radius_m},
+        {"flange_clearance_m", &V::flange_clearance_m}};
     for (auto [key, member] : contact)
       s.push_back(detail::Number<V>("contact", key, 1, kOpt, [member = member](V& p) -> double& { return p.*member; }));
     s.push_back(detail::Flag<V>("model", "longitudinal_elements_in_pitch",

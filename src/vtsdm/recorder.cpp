@@ -7,6 +7,8 @@
 #include <cmath>
 #include <limits>
 
+#include "trackwave/core/units.hpp"
+
 namespace trackwave::vtsdm::detail {
 
 double MaxQOverP(const CreepModel& creep, const VectorRef& q, const VectorRef& v, double speed_ms,
@@ -47,6 +49,15 @@ void Recorder::Step(long long step, long long total_steps, double t, double lead
   const double q_over_p = MaxQOverP(creep_, q, v, o_.speed_ms, loads);
   r_.max_q_over_p = std::max(r_.max_q_over_p, q_over_p);
   r_.max_rail_deflection_m = std::max(r_.max_rail_deflection_m, rail_deflection_m);
+  // Range of validity (docs/model.md): each wheelset's lateral displacement relative to the
+  // track's alignment at its own position must stay within the flange clearance. A non-finite
+  // state is outside too (the comparison is written so that NaN fails it).
+  for (int w = 0; w < kWheelsets; ++w) {
+    const double x = lead - (m_.wheelset_x_m[0] - m_.wheelset_x_m[w]);
+    const double u = std::abs(q(BodyOffset(3 + w)) - (spec_.align ? spec_.align(x) : 0.0));
+    if (u > r_.max_wheelset_lateral_m || std::isnan(u)) r_.max_wheelset_lateral_m = u;
+    if (outside_.wheelset < 0 && !(u <= m_.params.flange_clearance_m)) outside_ = {w, t, lead, u};
+  }
   if (lead >= spec_.window_start_m && lead <= spec_.window_end_m)
     r_.max_carbody_acc_ms2 = std::max(r_.max_carbody_acc_ms2, std::abs(spec_.lateral ? a(0) : a(1)));
   if (step % record_every_ == 0 || step == total_steps) {
@@ -75,10 +86,24 @@ void Recorder::Step(long long step, long long total_steps, double t, double lead
 
 SimulationResult Recorder::Finish(long long window_shifts) {
   r_.window_shifts = window_shifts;
-  if (r_.not_converged_steps > 0) {
+  std::string not_converged;
+  if (r_.not_converged_steps > 0)
+    not_converged = fmt::format("{} of {} steps did not converge within {} Newton iterations", r_.not_converged_steps,
+                                r_.steps, o_.newmark.max_iterations);
+  // Leaving the model's range is the cause when both happen (a hunting wheelset grows until
+  // Newton fails); it is reported first.
+  if (outside_.wheelset >= 0) {
+    r_.status = "outside_model";
+    r_.message = fmt::format(
+        "wheelset {} moved {:.1f} mm laterally relative to the track at t = {:.3f} s (leading wheelset at {:.1f} m), "
+        "beyond the flange clearance of {:.1f} mm: its flange would run against the rail, and the model has no flange "
+        "contact, so the run is not valid from there on",
+        outside_.wheelset + 1, units::MToMm(outside_.lateral_m), outside_.t_s, outside_.lead_m,
+        units::MToMm(m_.params.flange_clearance_m));
+    if (!not_converged.empty()) r_.message += "; then " + not_converged;
+  } else if (!not_converged.empty()) {
     r_.status = "not_converged";
-    r_.message = fmt::format("{} of {} steps did not converge within {} Newton iterations", r_.not_converged_steps,
-                             r_.steps, o_.newmark.max_iterations);
+    r_.message = not_converged;
   }
   return std::move(r_);
 }

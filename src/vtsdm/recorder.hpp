@@ -28,7 +28,8 @@ struct RunSpec {
 };
 
 // What both steppers report after each step: wheel loads, unloading, Q/P, the a_max window,
-// the sampled histories (to the callback or the result), the convergence status.
+// the sampled histories (to the callback or the result), the status: not converged, or outside
+// the model (a wheelset beyond the flange clearance relative to the track).
 class Recorder {
  public:
   Recorder(const VehicleModel& m, const RunSpec& spec, const SimulationOptions& o, const CreepModel& creep,
@@ -50,6 +51,10 @@ class Recorder {
   std::vector<PointJacobian> sensors_;
   SimulationResult r_;
   SimulationSample sample_{};  // reused: a recorded step allocates only to store into the history
+  struct Excursion {            // the first step at which a wheelset left the flange clearance
+    int wheelset = -1;          // -1: none did
+    double t_s = 0, lead_m = 0, lateral_m = 0;
+  } outside_;
 };
 
 }  // namespace trackwave::vtsdm::detail

@@ -51,6 +51,8 @@ std::string VehicleParameters::Validate() const {
       {"geometry.bogie_spacing_m", bogie_spacing_m, "the carbody would have no pitch support"},
       {"geometry.wheelset_spacing_m", wheelset_spacing_m, "the bogies would have no pitch support"},
       {"contact.half_spacing_m", contact_half_spacing_m, "the wheelsets would have no roll support"},
+      {"contact.flange_clearance_m", flange_clearance_m,
+       "a wheelset without lateral play would have its flange on the rail, which the model does not have"},
   };
   for (const auto& r : required)
     if (!(r.value > 0) || !std::isfinite(r.value))

@@ -96,49 +96,82 @@ TEST(Thresholds, RegressionOutsideItsRangeIsFlagged) {
   EXPECT_TRUE(flagged);
 }
 
-TEST(Thresholds, RunsThatDidNotConvergeAreNotUsed) {
-  // Without primary longitudinal stiffness the wheelsets have no yaw stiffness and hunt on an
-  // alignment sine at 350 km/h: those runs do not converge and must not make a row.
-  auto text = Crh380Text();
-  text.replace(text.find("longitudinal_stiffness_mn_per_m = 9.0"), 37, "longitudinal_stiffness_mn_per_m = 0.0");
-  const auto vehicle = params::ParseVehicleToml(text, "hunting.toml");
+TEST(Thresholds, RunsThatLeaveTheModelAreNotUsed) {
+  // Yaw dampers worn to 20 kN s/m (from 250): at 350 km/h the vehicle is barely unstable and an
+  // alignment sine builds the wheelsets' lateral motion up over the run. A run in which a
+  // wheelset moves beyond the flange clearance relative to the track is outside the model (it
+  // has no flange contact; docs/model.md, "Range of validity") and must not make a row. The
+  // margins are wide, so no floating-point detail (the sanitizer build's, say) moves a run
+  // across: with 4 waves the 60 m and 80 m runs stay below 4.5 mm, the 160 m run reaches
+  // 13.8 mm (clearance 9 mm).
+  auto vehicle = Crh380();
+  vehicle.yaw_damper_ns_per_m = 20e3;
   ThresholdOptions o;
   o.direction = Direction::kLateral;
   o.simulation.flexible_track = false;
   o.speeds_ms = {units::KmhToMs(350)};
-  o.wavelengths_m = {80, 120, 160};
+  o.wavelengths_m = {60, 80, 160};
   o.amplitudes_m = {1e-3, 2e-3};
   o.refine_evaluations = 0;
   o.prune_fraction = 0;
-  // 4 waves: the shorter runs still converge, the longest does not; it is left out and said so.
   o.waves = 4;
   const auto t = ComputeThresholds(vehicle, o);
-  std::size_t failed = 0;
-  for (const auto& p : t.sweep) failed += !p.converged;
-  ASSERT_GT(failed, 0u) << "the scenario must produce runs that do not converge";
-  ASSERT_LT(failed, t.sweep.size());
+  ASSERT_EQ(t.sweep.size(), 3u);
+  // Each run is used exactly when, simulated on its own, its wheelsets stayed within the clearance.
+  std::size_t unused = 0;
   for (const auto& p : t.sweep) {
-    if (p.wavelength_m == t.rows[0].sensitive_wavelength_m) {
-      EXPECT_TRUE(p.converged);
-    }
+    SimulationOptions so = o.simulation;
+    so.speed_ms = p.speed_ms;
+    so.record_every_s = 1.0;
+    const auto r = SimulateSine(vehicle, SineExcitation{p.wavelength_m, o.sweep_amplitude_m, o.waves, 0.0, o.direction}, so);
+    const bool inside = r.max_wheelset_lateral_m < 0.5 * vehicle.flange_clearance_m;
+    const bool outside = r.max_wheelset_lateral_m > 1.2 * vehicle.flange_clearance_m;
+    ASSERT_TRUE(inside || outside) << p.wavelength_m << " m: " << r.max_wheelset_lateral_m
+                                   << " m, too close to the clearance for this test";
+    EXPECT_EQ(p.converged, inside) << p.wavelength_m << " m";
+    EXPECT_EQ(r.status, inside ? "ok" : "outside_model") << p.wavelength_m << " m: " << r.message;
+    if (!p.converged) EXPECT_TRUE(std::isnan(p.a_max_ms2));
+    unused += !p.converged;
   }
-  for (const auto& p : t.sweep) {
-    if (!p.converged) {
-      EXPECT_TRUE(std::isnan(p.a_max_ms2));
-    }
-  }
+  EXPECT_EQ(unused, 1u) << "the 160 m run leaves the flange clearance, the 60 m and 80 m runs do not";
+  ASSERT_EQ(t.rows.size(), 1u);
+  EXPECT_NE(t.rows[0].sensitive_wavelength_m, 160.0);
+  // The table says which run was left out and why.
   bool said = false;
-  for (const auto& w : t.warnings) said |= w.find("this run is not used") != std::string::npos;
-  EXPECT_TRUE(said);
+  for (const auto& w : t.warnings)
+    said |= w.find("160 m") != std::string::npos && w.find("beyond the flange clearance of 9.0 mm") != std::string::npos &&
+            w.find("this run is not used") != std::string::npos;
+  EXPECT_TRUE(said) << ::testing::PrintToString(t.warnings);
+  // With 10 waves every run builds up beyond the clearance: no row can be made, and the error
+  // says why (before, the runs' absurd accelerations could be taken as a_max).
   o.waves = 10;
-  // Every run of the sweep hunts: no row can be made, and the error says why (before, the
-  // diverged accelerations were taken as a_max).
   try {
     ComputeThresholds(vehicle, o);
-    ADD_FAILURE() << "a table from runs that did not converge";
+    ADD_FAILURE() << "a table from runs outside the model";
   } catch (const NumericalError& e) {
     EXPECT_NE(std::string(e.what()).find("350 km/h: no run of the wavelength sweep converged"), std::string::npos)
         << e.what();
+  }
+}
+
+TEST(Thresholds, AHuntingVehicleLeavesTheModelWhateverNewtonDoes) {
+  // Without primary longitudinal stiffness the wheelsets have no yaw stiffness and hunt at
+  // once. Before the flange-clearance check, a 4-wave run at 80 m ended "ok" with a wheelset
+  // 1e11 mm off the track and a carbody acceleration of 3e9 m/s^2 (Newton converged on an
+  // absurd state), while other builds called the same run "not converged". Now every run is
+  // outside the model within half a second, in any build.
+  auto text = Crh380Text();
+  text.replace(text.find("longitudinal_stiffness_mn_per_m = 9.0"), 37, "longitudinal_stiffness_mn_per_m = 0.0");
+  const auto vehicle = params::ParseVehicleToml(text, "hunting.toml");
+  SimulationOptions so;
+  so.speed_ms = units::KmhToMs(350);
+  so.record_every_s = 1.0;
+  for (double wavelength : {80.0, 160.0}) {
+    const auto r = SimulateSine(vehicle, SineExcitation{wavelength, 2e-3, 4, 0.0, Direction::kLateral}, so);
+    EXPECT_EQ(r.status, "outside_model") << wavelength << " m: " << r.message;
+    EXPECT_NE(r.message.find("beyond the flange clearance of 9.0 mm"), std::string::npos) << r.message;
+    EXPECT_NE(r.message.find("the model has no flange contact"), std::string::npos) << r.message;
+    EXPECT_FALSE(r.max_wheelset_lateral_m <= vehicle.flange_clearance_m);
   }
 }
 

@@ -109,7 +109,10 @@ struct SimulationSample {
 };
 
 struct SimulationResult {
-  std::string status = "ok";   ///< "ok" or "not_converged"
+  /// "ok"; "outside_model" (a wheelset moved beyond the flange clearance relative to the track:
+  /// the model has no flange contact, docs/model.md "Range of validity"); or "not_converged"
+  /// (a Newton iteration did not converge). The message says which wheelset, when and how far.
+  std::string status = "ok";
   std::string message;
   double max_carbody_acc_ms2 = 0;  ///< in the excitation's direction; sine: over the last 3 waves before the lead wheelset leaves it
   double max_carbody_acc_window_start_m = 0;
@@ -118,6 +121,9 @@ struct SimulationResult {
   double max_unloading_ratio = 0;
   double min_wheel_load_n = 0;
   double max_rail_deflection_m = 0;  ///< under the wheels; 0 on the rigid track
+  /// Largest |y_wheelset - alignment| over the wheelsets and the whole run, the alignment at each
+  /// wheelset's own position (the rails' lateral deflection, under 0.3 mm, is not included).
+  double max_wheelset_lateral_m = 0;
   long long window_shifts = 0;       ///< times the track window advanced by one slab
   long long steps = 0;
   long long not_converged_steps = 0;

@@ -51,6 +51,12 @@ struct VehicleParameters {
   double equivalent_conicity = 0.05;     ///< LMA on CHN60 at 1/40 cant (DEFAULT, docs/model.md)
   double rail_crown_radius_m = 0.3;      ///< CHN60 rail head crown radius R300
   double wheel_transverse_radius_m = 0;  ///< 0 = conical tread (no lateral curvature)
+  /// Lateral play of a centred wheelset before a flange touches a rail: (track gauge - wheelset
+  /// gauge) / 2. The model has no flange contact, so a run in which a wheelset moves further
+  /// than this relative to the track is outside the model (status "outside_model"). DEFAULT:
+  /// (1435 - (1353 + 2 x 32)) / 2 = 9 mm, the LMA wheelset (back to back 1353 mm, flange 32 mm)
+  /// on 1435 mm gauge (docs/model.md, "Range of validity").
+  double flange_clearance_m = 0.009;
   double steel_youngs_modulus_pa = 2.06e11;
   double steel_poisson = 0.25;           ///< Kalker's table used is for nu = 0.25
   /// The model has no longitudinal degrees of freedom. true: the bodies are held
