@@ -287,10 +287,11 @@ bool BlockChainSolver::Factorise(const Eigen::SparseMatrix<double>& a, const std
     padded += blocks_[b].stride;
   }
   std::vector<int> local(n), fill(count, 0);
-  order_.assign(padded, -1);
+  padded_ = padded;
+  position_.assign(n, 0);
   for (int i = 0; i < n; ++i) {
     local[i] = fill[block_of[i]]++;
-    order_[blocks_[block_of[i]].start + local[i]] = i;
+    position_[i] = blocks_[block_of[i]].start + local[i];
   }
   std::vector<Eigen::MatrixXd> diag(count), off(count);  // off[i] = A_{i,i+1}
   for (int b = 0; b < count; ++b) {
@@ -339,7 +340,7 @@ bool BlockChainSolver::Factorise(const Eigen::SparseMatrix<double>& a, const std
 }
 
 BlockChainSolver::Workspace BlockChainSolver::MakeWorkspace() const {
-  const auto n = static_cast<Eigen::Index>(order_.size());
+  const auto n = static_cast<Eigen::Index>(padded_);
   int largest = 0;
   for (const Block& bl : blocks_) largest = std::max({largest, bl.back.end - bl.back.begin, bl.forward.end - bl.forward.begin});
   return {Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(largest)};
@@ -347,8 +348,9 @@ BlockChainSolver::Workspace BlockChainSolver::MakeWorkspace() const {
 
 void BlockChainSolver::Solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, Workspace& ws) const {
   double *y = ws.work.data(), *z = ws.z.data(), *g = ws.block.data();
-  const int n = static_cast<int>(order_.size()), count = static_cast<int>(blocks_.size());
-  for (int k = 0; k < n; ++k) y[k] = order_[k] >= 0 ? b(order_[k]) : 0.0;
+  const int n = static_cast<int>(position_.size()), count = static_cast<int>(blocks_.size());
+  // The padding stays zero (the padded rows of the stored blocks are zero).
+  for (int i = 0; i < n; ++i) y[position_[i]] = b(i);
   // Forward: z_i = D_i^-1 b_i - W_i z_{i-1}; only the few entries of z_{i-1} that W_i takes
   // chain the blocks.
   for (int i = 0; i < count; ++i) {
@@ -365,8 +367,7 @@ void BlockChainSolver::Solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, Works
     for (int k = 0; k < m; ++k) g[k] = y[columns_[bl.forward.begin + k]];
     Combine(bl.stride, z + bl.start, nullptr, 0, nullptr, values_.data() + bl.forward.values, m, g, y + bl.start);
   }
-  for (int k = 0; k < n; ++k)
-    if (order_[k] >= 0) x(order_[k]) = y[k];
+  for (int i = 0; i < n; ++i) x(i) = y[position_[i]];
 }
 
 int TrackWindow::CellOf(int dof) const {

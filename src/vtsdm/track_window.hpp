@@ -67,7 +67,8 @@ class BlockChainSolver {
     std::size_t d_inverse = 0;            // offset of D_i^-1 in values_
     Coupling back, forward;               // W_i (to block i - 1) and U_i (to block i + 1)
   };
-  std::vector<int> order_;  // padded position -> unknown (-1: padding)
+  std::vector<int> position_;  // unknown -> its position in the padded block order
+  int padded_ = 0;             // length of the padded block order
   std::vector<Block> blocks_;
   std::vector<double> values_;
   std::vector<int> columns_;
