@@ -151,6 +151,32 @@ TEST(Thresholds, AmplitudeSweepShortcutGivesTheFullSweepsAmplitude) {
   EXPECT_DOUBLE_EQ(on_step.rows[0].linear_factor_per_s2, b.linear_factor_per_s2);
 }
 
+TEST(Thresholds, TableDoesNotDependOnTheThreads) {
+  // Every decision (which points and amplitudes to simulate) is taken per speed once a batch of
+  // its runs is complete, so one thread and three give the same runs and the same table.
+  ThresholdOptions o;
+  o.speeds_ms = {units::KmhToMs(250), units::KmhToMs(350)};
+  for (double l = 40; l <= 200; l += 10) o.wavelengths_m.push_back(l);
+  o.amplitudes_m = {1e-3, 2e-3, 4e-3};
+  const auto vehicle = Crh380();
+  o.threads = 1;
+  const auto one = ComputeThresholds(vehicle, o);
+  o.threads = 3;
+  const auto three = ComputeThresholds(vehicle, o);
+  ASSERT_EQ(one.sweep.size(), three.sweep.size());
+  for (std::size_t i = 0; i < one.sweep.size(); ++i) {
+    EXPECT_EQ(one.sweep[i].simulated, three.sweep[i].simulated) << i;
+    if (one.sweep[i].simulated) {
+      EXPECT_EQ(one.sweep[i].a_max_ms2, three.sweep[i].a_max_ms2) << i;
+    }
+  }
+  for (std::size_t s = 0; s < 2; ++s) {
+    EXPECT_EQ(one.rows[s].sensitive_wavelength_continuous_m, three.rows[s].sensitive_wavelength_continuous_m);
+    EXPECT_EQ(one.rows[s].linear_factor_per_s2, three.rows[s].linear_factor_per_s2);
+  }
+  EXPECT_EQ(one.warnings, three.warnings);
+}
+
 TEST(Thresholds, RegressionOutsideItsRangeIsFlagged) {
   // The Manchester benchmark car's sensitive wavelengths do not follow a_max = c lambda_s over
   // 160-350 km/h (R^2 0.51): the table says that equations 6-7 do not describe this range.
