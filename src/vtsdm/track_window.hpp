@@ -26,6 +26,9 @@ class BeamChainSolver {
   bool Factorise(const Eigen::SparseMatrix<double>& a, int offset, int nodes);
   /// x = A^-1 b on this chain's rows (other rows untouched). x may be b.
   void Solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const;
+  /// Both chains (the two rails) at once, their sweeps interleaved: x may be b.
+  static void Solve(const BeamChainSolver& first, const BeamChainSolver& second, const Eigen::VectorXd& b,
+                    Eigen::VectorXd& x);
 
  private:
   int offset_ = 0, nodes_ = 0;
@@ -34,9 +37,13 @@ class BeamChainSolver {
 
 // The same for blocks of any size: a symmetric positive definite matrix whose unknowns fall into
 // consecutive blocks (here the track's fastener spans along the window), each coupled only to
-// its neighbours. Block L D L^T with dense blocks (11-17 unknowns on the slab track), L kept as
-// the sparse couplings A_{i,i-1} times D_{i-1}^-1 so that a solve costs two dense block
-// products per block and the few couplings between them.
+// its neighbours. Block L D L^T with dense blocks (11-17 unknowns on the slab track), solved as
+//   forward  z_i = D_i^-1 b_i - W_i z_{i-1},  W_i = D_i^-1 A_{i,i-1},
+//   backward x_i = z_i - U_i x_{i+1},          U_i = D_i^-1 A_{i,i+1},
+// with W_i and U_i kept on the few unknowns of the neighbour that A couples to block i (7 on the
+// slab track): only those chain one block to the next. The dense blocks lie in one array,
+// column-major, each block's rows padded to a multiple of 4 (also in the work vectors), so that
+// every product is a few vector multiply-adds per column.
 class BlockChainSolver {
  public:
   /// block_of[i]: the block of unknown i (0, 1, ...). False if a couples blocks that are not
@@ -51,15 +58,20 @@ class BlockChainSolver {
   void Solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, Workspace& w) const;
 
  private:
-  struct Entry {
-    int row, col;  // local: row in block i, column in block i - 1
-    double value;
+  struct Coupling {
+    std::size_t values = 0;  // offset of -W_i or -U_i in values_
+    int begin = 0, end = 0;  // its columns: their positions (in the neighbour) in columns_
   };
-  std::vector<int> order_;         // position in block order -> unknown
-  std::vector<int> start_, size_;  // each block's positions
-  std::vector<Eigen::MatrixXd> d_inverse_;      // D_i^-1
-  std::vector<std::vector<Entry>> back_;        // the nonzeros of A_{i,i-1} (a few dozen)
-  int largest_ = 0;
+  struct Block {
+    int start = 0, size = 0, stride = 0;  // position in the padded block order; stride: size rounded up to 4
+    std::size_t d_inverse = 0;            // offset of D_i^-1 in values_
+    Coupling back, forward;               // W_i (to block i - 1) and U_i (to block i + 1)
+  };
+  std::vector<int> position_;  // unknown -> its position in the padded block order
+  int padded_ = 0;             // length of the padded block order
+  std::vector<Block> blocks_;
+  std::vector<double> values_;
+  std::vector<int> columns_;
 };
 
 class TrackWindow {
@@ -119,17 +131,24 @@ class TrackWindow {
   int rail_nodes_, slab_nodes_per_slab_, support_dofs_per_segment_, rail_dofs_, dofs_, shift_rail_nodes_;
   double element_m_, length_m_, start_m_ = 0;
   int CellOf(int dof) const;
+  // The lateral window's two rails as beam chains, the vertical window by fastener spans (cell
+  // of a DOF: its position / fastener spacing), a general sparse LDL^T where the structure does
+  // not allow them.
+  struct Solver {
+    std::array<BeamChainSolver, 2> chains;
+    BlockChainSolver spans;
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> general;
+    enum class Kind { kChains, kSpans, kGeneral } kind = Kind::kGeneral;
+    /// x = A^-1 b; x may be b. No allocation but in the general case.
+    void Solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, BlockChainSolver::Workspace& w) const;
+  };
+  void Factorise(const Eigen::SparseMatrix<double>& a, Solver& s) const;
   // What every copy shares: the matrices, their factorisations and the precomputed inverses.
   struct Factorised {
     Eigen::SparseMatrix<double> mass_, damping_, stiffness_;
-    // The static stiffness and the Newmark-effective stiffness K + a0 M + a1 C.
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> static_solver_, dynamic_solver_;
-    // The lateral window's two rails, each a beam chain: its dynamic solve without the general solver.
-    std::array<BeamChainSolver, 2> rail_chains_;
-    bool chains_ = false;
-    // The vertical window by fastener spans (cell of a DOF: its position / fastener spacing).
-    BlockChainSolver spans_;
-    bool by_spans_ = false;
+    // The static stiffness and the Newmark-effective stiffness K + a0 M + a1 C, each factorised
+    // by the fastest exact solver the window's structure allows.
+    Solver static_solver_, dynamic_solver_;
     Eigen::MatrixXd static_rail_, dynamic_rail_;  // inverses restricted to the rail DOFs
     Eigen::MatrixXd dynamic_columns_;  // K_eff^-1 columns of the rail DOFs over all DOFs
     // Per column the rows [first, last) outside which its entries are below 1e-17 of its largest
