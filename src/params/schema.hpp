@@ -37,27 +37,38 @@ struct Field {
   std::string Name() const { return section.empty() ? key : section + "." + key; }
 };
 
+// The common part of every field (no aggregate initialisation: it would leave the accessors
+// to -Wmissing-field-initializers).
+template <class P>
+Field<P> Make(std::string section, std::string key, Need need) {
+  Field<P> f;
+  f.section = std::move(section);
+  f.key = std::move(key);
+  f.need = need;
+  return f;
+}
 template <class P>
 Field<P> Number(std::string section, std::string key, double scale, Need need, std::function<double&(P&)> get) {
-  Field<P> f{std::move(section), std::move(key), need, scale};
+  auto f = Make<P>(std::move(section), std::move(key), need);
+  f.scale = scale;
   f.number = std::move(get);
   return f;
 }
 template <class P>
 Field<P> Integer(std::string section, std::string key, Need need, std::function<int&(P&)> get) {
-  Field<P> f{std::move(section), std::move(key), need};
+  auto f = Make<P>(std::move(section), std::move(key), need);
   f.integer = std::move(get);
   return f;
 }
 template <class P>
 Field<P> Flag(std::string section, std::string key, std::function<bool&(P&)> get) {
-  Field<P> f{std::move(section), std::move(key), Need::kOptional};
+  auto f = Make<P>(std::move(section), std::move(key), Need::kOptional);
   f.flag = std::move(get);
   return f;
 }
 template <class P>
 Field<P> Text(std::string section, std::string key, std::function<std::string&(P&)> get) {
-  Field<P> f{std::move(section), std::move(key), Need::kOptional};
+  auto f = Make<P>(std::move(section), std::move(key), Need::kOptional);
   f.text = std::move(get);
   return f;
 }
