@@ -199,7 +199,9 @@ TEST(Thresholds, RunsThatLeaveTheModelAreNotUsed) {
                                    << " m, too close to the clearance for this test";
     EXPECT_EQ(p.converged, inside) << p.wavelength_m << " m";
     EXPECT_EQ(r.status, inside ? "ok" : "outside_model") << p.wavelength_m << " m: " << r.message;
-    if (!p.converged) EXPECT_TRUE(std::isnan(p.a_max_ms2));
+    if (!p.converged) {
+      EXPECT_TRUE(std::isnan(p.a_max_ms2));
+    }
     unused += !p.converged;
   }
   EXPECT_EQ(unused, 1u) << "the 160 m run leaves the flange clearance, the 60 m and 80 m runs do not";
