@@ -4,7 +4,13 @@
 
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <pthread.h>
+#include <sched.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
 #include <unistd.h>
+
+#include <cerrno>
 
 #include <algorithm>
 #include <chrono>
@@ -110,6 +116,26 @@ bool AlignToReference(store::Database& db, long long run_id, std::vector<std::st
   }
 }
 
+// Lowers the calling thread's CPU priority (nice + 10), for the files behind the one the writer
+// takes next: the head file then has the cores whenever it can use them, finishes first and is
+// stored while the files behind it compute in what it leaves idle. Without this, files that
+// start together finish together and the single writer stores them one after another while a
+// core idles. Threads the caller starts inherit the priority (Linux keeps nice per thread), so
+// the step's own parser lanes and analysis threads follow. Under a real-time policy (chrt) the
+// priorities are the user's and are left alone; elsewhere than Linux nice is per process.
+void LowerThisThreadsPriority() {
+#ifdef __linux__
+  int policy = 0;
+  sched_param param{};
+  if (pthread_getschedparam(pthread_self(), &policy, &param) != 0 || (policy != SCHED_OTHER && policy != SCHED_BATCH))
+    return;
+  const auto tid = static_cast<id_t>(::syscall(SYS_gettid));
+  errno = 0;
+  const int nice = ::getpriority(PRIO_PROCESS, tid);
+  if (errno == 0) ::setpriority(PRIO_PROCESS, tid, std::min(19, nice + 10));  // a failure only loses the order
+#endif
+}
+
 }  // namespace
 
 // Copies each committed file's pages from the write-ahead log into the database, on its own
@@ -174,12 +200,12 @@ class Pipeline {
  public:
   Pipeline(const BatchOptions& options, std::vector<std::string> files)
       : profile_(options.profile), profile_map_(options.profile_map), files_(std::move(files)), slots_(files_.size()) {
-    // --jobs N is the number of cores the batch computes on: N files at once, or fewer files
-    // (a short inbox) whose analyses share the N cores.
+    // --jobs N is the number of cores the batch computes on: up to N files at once, each of
+    // whose steps may use all N cores (the head file first, see RunAtRank).
     const std::size_t cores = options.jobs > 0 ? static_cast<std::size_t>(options.jobs)
                                                : std::max(1u, std::thread::hardware_concurrency());
     jobs_ = std::max<std::size_t>(1, std::min(cores, files_.size()));
-    share_ = std::max<std::size_t>(1, cores / jobs_);
+    cores_ = cores;
     serial_ = cores == 1;
   }
 
@@ -193,7 +219,7 @@ class Pipeline {
       known_ = std::move(known);
       if (options.analysis) {
         plan_ = *options.analysis;
-        plan_->options.threads = static_cast<int>(share_);
+        plan_->options.threads = static_cast<int>(cores_);
       }
       begun_ = true;
     }
@@ -261,6 +287,29 @@ class Pipeline {
     }
   }
 
+  // Whether file `index` is behind the one the writer takes next.
+  bool Behind(std::size_t index) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return index != taken_;
+  }
+
+  // Runs one step of file `index` (reading, or analysing): on this thread when the file is the
+  // writer's next, else on a thread of its own at a lower priority (see
+  // LowerThisThreadsPriority). A priority is never raised again, hence a thread per step: a
+  // file behind when it is read is usually the head when it is analysed.
+  template <typename F>
+  void RunAtRank(std::size_t index, F&& step) {
+    if (serial_ || !Behind(index)) {
+      step();
+      return;
+    }
+    std::thread t([&] {
+      LowerThisThreadsPriority();
+      step();
+    });
+    t.join();
+  }
+
   void Publish(std::size_t index, Computed&& c, bool done) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -298,14 +347,17 @@ class Pipeline {
     Computed c;
     c.path = path;
     std::shared_ptr<const PreparedRun> run;
-    const bool read = Guard(c, [&] {
-      PreparedRun prepared = PrepareRun(path, ProfileFor(path), {}, {}, static_cast<unsigned>(share_));
-      // With several files in flight the single writer is the bottleneck: encode the sample
-      // blobs here. With one, the writer encodes while this worker analyses.
-      if (jobs_ > 1) prepared.encoded = store::EncodeRecord(prepared.record);
-      run = std::make_shared<const PreparedRun>(std::move(prepared));
-      trace::Mark("file read");
-      c.sha256 = run->provenance.source_sha256;
+    bool read = false;
+    RunAtRank(index, [&] {
+      read = Guard(c, [&] {
+        PreparedRun prepared = PrepareRun(path, ProfileFor(path), {}, {}, static_cast<unsigned>(cores_));
+        // With several files in flight the single writer is the bottleneck: encode the sample
+        // blobs here. With one, the writer encodes while this worker analyses.
+        if (jobs_ > 1) prepared.encoded = store::EncodeRecord(prepared.record);
+        run = std::make_shared<const PreparedRun>(std::move(prepared));
+        trace::Mark("file read");
+        c.sha256 = run->provenance.source_sha256;
+      });
     });
     {
       std::unique_lock<std::mutex> lock(mutex_);
@@ -333,10 +385,17 @@ class Pipeline {
       }
     };
     std::thread psd_thread;
-    if (!serial_) psd_thread = std::thread(compute_psds);
-    Guard(c, [&] {
-      if (plan_) c.analysis = AnalyseRecord(run->record, *plan_);
-      if (plan_ && options_->response) c.response = ScoreRunResponse(run->record, *options_->response);
+    if (!serial_) {
+      psd_thread = std::thread([&] {
+        if (Behind(index)) LowerThisThreadsPriority();
+        compute_psds();
+      });
+    }
+    RunAtRank(index, [&] {
+      Guard(c, [&] {
+        if (plan_) c.analysis = AnalyseRecord(run->record, *plan_);
+        if (plan_ && options_->response) c.response = ScoreRunResponse(run->record, *options_->response);
+      });
     });
     trace::Mark("analysis done");
     if (psd_thread.joinable()) psd_thread.join();
@@ -377,7 +436,7 @@ class Pipeline {
   std::unordered_set<std::string> known_;
   bool begun_ = false;
   std::condition_variable begin_;
-  std::size_t jobs_ = 1, share_ = 1;
+  std::size_t jobs_ = 1, cores_ = 1;  // files in flight; cores each step of a file may use
   bool serial_ = false;  ///< --jobs 1: everything on one core, one step after the other
   std::mutex mutex_;
   std::condition_variable ready_, space_;
