@@ -17,5 +17,8 @@ function(trackwave_test name)
   target_compile_definitions(${name} PRIVATE
     TRACKWAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     TRACKWAVE_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
+  # TRACKWAVE_FFT_WISDOM empty: no machine's FFTW wisdom (`trackwave tune-fft`) in the tests,
+  # whose transforms then round the same on every machine.
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_BINARY_DIR} DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "TRACKWAVE_FFT_WISDOM=")
 endfunction()

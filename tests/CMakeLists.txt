@@ -53,3 +53,7 @@ target_compile_definitions(batch_cli_test PRIVATE TRACKWAVE_EXE="$<TARGET_FILE:t
 # Its own binary: it replaces the global operator new to count allocations per step.
 trackwave_test(stepper_allocation_test SOURCES vtsdm/stepper_allocation_test.cpp LIBS trackwave::params)
 target_include_directories(stepper_allocation_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/vtsdm ${PROJECT_SOURCE_DIR}/src/vtsdm)
+
+# As in trackwave_test: no machine's FFTW wisdom in the tests.
+set_tests_properties(filter_response_matches_scipy report_in_browser psd_matches_scipy_welch
+  PROPERTIES ENVIRONMENT "TRACKWAVE_FFT_WISDOM=")

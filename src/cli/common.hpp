@@ -137,5 +137,11 @@ int RunThresholds(const std::vector<std::string>& args, Context& ctx);
 int RunAlign(const std::vector<std::string>& args, Context& ctx);
 int RunTrend(const std::vector<std::string>& args, Context& ctx);
 int RunReport(const std::vector<std::string>& args, Context& ctx);
+int RunTuneFft(const std::vector<std::string>& args, Context& ctx);
+
+/// Where FFTW wisdom is kept (`tune-fft` writes it, every command reads it):
+/// $TRACKWAVE_FFT_WISDOM (set and empty: none), else $XDG_CACHE_HOME/trackwave/fftw-wisdom,
+/// else ~/.cache/trackwave/fftw-wisdom.
+std::optional<std::string> FftWisdomPath();
 
 }  // namespace trackwave::cli

@@ -10,6 +10,7 @@
 #include "trackwave/core/trace.hpp"
 #include "trackwave/core/error.hpp"
 #include "trackwave/core/version.hpp"
+#include "trackwave/dsp/fft.hpp"
 
 namespace {
 
@@ -41,6 +42,7 @@ const std::map<std::string, Entry>& Commands() {
       {"simulate", {RunSimulate, "time-domain vehicle run over a sine or a measured profile"}},
       {"trend", {RunTrend, "per-section history of a metric across runs, rate and projected date of reaching its limit"}},
       {"thresholds", {RunThresholds, "sensitive wavelengths and management amplitudes per speed"}},
+      {"tune-fft", {RunTuneFft, "measure FFTW plans on this machine and keep them for later commands"}},
   };
   return kCommands;
 }
@@ -49,7 +51,8 @@ void PrintUsage(std::ostream& os) {
   os << "trackwave " << trackwave::Version()
      << ": long-wavelength track irregularity analysis for high-speed lines\n\n"
         "Usage: trackwave COMMAND [OPTIONS]   (trackwave COMMAND --help for each)\n\nCommands:\n";
-  for (const auto& [name, e] : Commands()) os << "  " << name << std::string(11 - name.size(), ' ') << e.summary << "\n";
+  for (const auto& [name, e] : Commands())
+    os << "  " << name << std::string(name.size() < 11 ? 11 - name.size() : 1, ' ') << e.summary << "\n";
   os << "\nExit status: 0 ok, 1 processing error (bad input, configuration, numerical or database problem),\n"
         "2 usage error (bad command line; nothing was read or written), 3 database locked by another writer.\n";
 }
@@ -77,6 +80,14 @@ int main(int argc, char** argv) {
     std::cerr << "trackwave: unknown command \"" << name << "\"\n";
     PrintUsage(std::cerr);
     return 2;
+  }
+  // FFTW wisdom from `tune-fft`, if there is some: the transforms it knows run on measured
+  // plans (tune-fft reads it itself). An unreadable file is only a warning: plans fall back to
+  // FFTW_ESTIMATE, which gives the same results a little slower.
+  if (name != "tune-fft") {
+    if (const auto wisdom = cli::FftWisdomPath(); wisdom && dsp::ImportFftWisdom(*wisdom) == dsp::WisdomImport::kInvalid)
+      std::cerr << "trackwave: warning: " << *wisdom << ": not FFTW wisdom this FFTW can read (ignored; "
+                << "`trackwave tune-fft` writes it again)\n";
   }
   cli::Context ctx;
   ctx.stderr_is_terminal = isatty(STDERR_FILENO) != 0;

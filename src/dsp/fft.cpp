@@ -3,14 +3,20 @@
 
 #include <fftw3.h>
 
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
 #include <limits>
 #include <map>
 #include <memory>
-#include <stdexcept>
-#include <string>
-#include <type_traits>
 #include <mutex>
 #include <new>
+#include <stdexcept>
+#include <string>
+#include <system_error>
+#include <type_traits>
+
+#include "trackwave/core/error.hpp"
 
 namespace trackwave::dsp {
 
@@ -36,25 +42,79 @@ struct Plans {
   PlanPtr inverse;
 };
 
+// FFTW's planner state: it is not thread-safe, so plans are made, and wisdom read, under one
+// lock. `wise`: wisdom was read (ImportFftWisdom), so a size it knows gets its measured plan.
+struct Planner {
+  std::mutex mutex;
+  std::map<std::size_t, Plans> cache;
+  bool wise = false;
+};
+Planner& ThePlanner() {
+  static Planner planner;
+  return planner;
+}
+
+// A plan from the wisdom if it has one for this transform, else FFTW_ESTIMATE's.
+template <typename MakePlan>
+PlanPtr Plan(bool wise, MakePlan make) {
+  if (wise)
+    if (fftw_plan p = make(FFTW_MEASURE | FFTW_WISDOM_ONLY)) return PlanPtr(p);
+  return PlanPtr(make(FFTW_ESTIMATE));
+}
+
 // One pair of plans per size, made once and kept for the process: planning (and computing its
 // twiddle factors) costs more than a transform of the same size. Plans are executed on each
 // RealFft's own buffers through FFTW's new-array interface, which is thread-safe; fftw_malloc
 // gives every buffer the alignment the plans were made for.
 const Plans& PlansFor(std::size_t n) {
-  static std::mutex mutex;
-  static std::map<std::size_t, Plans> cache;
-  std::lock_guard<std::mutex> lock(mutex);
-  auto it = cache.find(n);
-  if (it != cache.end()) return it->second;
+  Planner& planner = ThePlanner();
+  std::lock_guard<std::mutex> lock(planner.mutex);
+  auto it = planner.cache.find(n);
+  if (it != planner.cache.end()) return it->second;
   if (n == 0 || n > static_cast<std::size_t>(std::numeric_limits<int>::max()))
     throw std::invalid_argument("RealFft: size " + std::to_string(n) + " out of FFTW's range");
   auto real = FftwAlloc<double>(n);
   auto complex = FftwAlloc<fftw_complex>(n / 2 + 1);
-  Plans p{PlanPtr(fftw_plan_dft_r2c_1d(static_cast<int>(n), real.get(), complex.get(), FFTW_ESTIMATE)),
-          PlanPtr(fftw_plan_dft_c2r_1d(static_cast<int>(n), complex.get(), real.get(), FFTW_ESTIMATE))};
+  const int size = static_cast<int>(n);
+  Plans p{Plan(planner.wise, [&](unsigned flags) { return fftw_plan_dft_r2c_1d(size, real.get(), complex.get(), flags); }),
+          Plan(planner.wise, [&](unsigned flags) { return fftw_plan_dft_c2r_1d(size, complex.get(), real.get(), flags); })};
   if (!p.forward || !p.inverse) throw std::runtime_error("FFTW could not plan a transform of size " + std::to_string(n));
-  return cache.emplace(n, std::move(p)).first->second;
+  return planner.cache.emplace(n, std::move(p)).first->second;
 }
+
+// A forward and an inverse plan of `n` points made with `flags`, on their own buffers
+// (FFTW_MEASURE overwrites its arrays while it plans), for timing.
+struct TimedPair {
+  std::unique_ptr<double, FftwFree> real;
+  std::unique_ptr<fftw_complex, FftwFree> complex;
+  PlanPtr forward, inverse;
+  TimedPair(std::size_t n, unsigned flags) : real(FftwAlloc<double>(n)), complex(FftwAlloc<fftw_complex>(n / 2 + 1)) {
+    const int size = static_cast<int>(n);
+    forward.reset(fftw_plan_dft_r2c_1d(size, real.get(), complex.get(), flags));
+    inverse.reset(fftw_plan_dft_c2r_1d(size, complex.get(), real.get(), flags));
+    if (!forward || !inverse) throw std::runtime_error("FFTW could not plan a transform of size " + std::to_string(n));
+    for (std::size_t k = 0; k < n; ++k) real.get()[k] = static_cast<double>((k * 7919) % 1000) * 1e-3;
+  }
+  // Seconds per forward + inverse: the least over 5 rounds of about 20 ms (the least is the
+  // figure other work on the machine disturbs least).
+  double Seconds() {
+    using Clock = std::chrono::steady_clock;
+    double best = 1e300;
+    for (int round = 0; round < 5; ++round) {
+      const auto t0 = Clock::now();
+      std::size_t pairs = 0;
+      double elapsed = 0;
+      do {
+        fftw_execute(forward.get());
+        fftw_execute(inverse.get());
+        ++pairs;
+        elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
+      } while (elapsed < 0.02 || pairs < 2);
+      best = std::min(best, elapsed / static_cast<double>(pairs));
+    }
+    return best;
+  }
+};
 
 }  // namespace
 
@@ -79,6 +139,53 @@ void RealFft::Forward() {
 // c2r destroys its input; callers refill the spectrum before each inverse.
 void RealFft::Inverse() {
   fftw_execute_dft_c2r(static_cast<fftw_plan>(inverse_), static_cast<fftw_complex*>(complex_), real_);
+}
+
+WisdomImport ImportFftWisdom(const std::string& path) {
+  Planner& planner = ThePlanner();
+  std::lock_guard<std::mutex> lock(planner.mutex);
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return WisdomImport::kMissing;
+  if (!fftw_import_wisdom_from_filename(path.c_str())) return WisdomImport::kInvalid;
+  planner.wise = true;
+  return WisdomImport::kImported;
+}
+
+std::vector<TunedFft> TuneFftWisdom(const std::vector<std::size_t>& sizes, const std::string& path) {
+  namespace fs = std::filesystem;
+  std::vector<TunedFft> out;
+  {
+    Planner& planner = ThePlanner();
+    std::lock_guard<std::mutex> lock(planner.mutex);
+    for (std::size_t n : sizes)
+      if (n == 0 || n > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+        throw ConfigError("FFT size " + std::to_string(n) + ": expected 1 to " + std::to_string(std::numeric_limits<int>::max()));
+    // FFTW_ESTIMATE's plans first: once wisdom is loaded an ESTIMATE request gets its plan too.
+    for (std::size_t n : sizes) out.push_back({n, TimedPair(n, FFTW_ESTIMATE).Seconds(), 0.0});
+    // The wisdom already there is kept; a file FFTW cannot read is replaced.
+    std::error_code ec;
+    if (fs::is_regular_file(path, ec)) fftw_import_wisdom_from_filename(path.c_str());
+    for (auto& t : out) t.measured_s = TimedPair(t.size, FFTW_MEASURE).Seconds();  // adds it to the wisdom
+    char* text = fftw_export_wisdom_to_string();
+    if (!text) throw std::runtime_error("FFTW could not export its wisdom");
+    const std::string wisdom(text);
+    fftw_free(text);
+    // Written beside the file and renamed over it: a reader never sees half of it.
+    const fs::path target(path);
+    if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
+    if (ec) throw StorageError(path + ": cannot create its directory: " + ec.message());
+    const fs::path tmp = target.string() + ".part";
+    std::FILE* f = std::fopen(tmp.c_str(), "wb");
+    if (!f) throw StorageError(tmp.string() + ": cannot write");
+    const bool written = std::fwrite(wisdom.data(), 1, wisdom.size(), f) == wisdom.size();
+    if (std::fclose(f) != 0 || !written) {
+      fs::remove(tmp, ec);
+      throw StorageError(tmp.string() + ": cannot write");
+    }
+    fs::rename(tmp, target, ec);
+    if (ec) throw StorageError(path + ": cannot write: " + ec.message());
+  }
+  return out;
 }
 
 std::size_t FastFftSize(std::size_t n) {

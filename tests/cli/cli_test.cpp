@@ -41,9 +41,10 @@ class Cli : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  Result Run(const std::string& args) {
+  // `env`: shell assignments put before the command ("VAR=value").
+  Result Run(const std::string& args, const std::string& env = "") {
     const auto out = dir_ / "stdout", err = dir_ / "stderr";
-    const std::string cmd = std::string("cd ") + TRACKWAVE_SOURCE_DIR + " && " + TRACKWAVE_EXE + " " + args + " >" +
+    const std::string cmd = std::string("cd ") + TRACKWAVE_SOURCE_DIR + " && " + env + " " + TRACKWAVE_EXE + " " + args + " >" +
                             out.string() + " 2>" + err.string() + " </dev/null";
     const int raw = std::system(cmd.c_str());
     return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, Slurp(out), Slurp(err)};
@@ -160,6 +161,41 @@ TEST_F(Cli, PsdFilterSpectrumOutputs) {
   ASSERT_EQ(r.status, 0);
   EXPECT_NE(r.out.find("TB/T 3352-2014"), std::string::npos);
   EXPECT_EQ(Run("spectrum --model nope").status, 2);
+}
+
+// tune-fft writes FFTW wisdom; later commands read it (same PSD, to rounding) and take an
+// unreadable file as a warning, not an error.
+TEST_F(Cli, TuneFftWisdomIsReadByLaterCommands) {
+  const std::string wisdom = (dir_ / "wisdom").string();
+  const std::string psd = "psd sample_data/line_a_up.csv --channel ll_left --format json";
+  auto plain = Run(psd, "TRACKWAVE_FFT_WISDOM=");
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  auto r = Run("tune-fft --wisdom " + wisdom + " --format json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["wisdom"], wisdom);
+  ASSERT_GE(j["sizes"].size(), 5u);
+  EXPECT_EQ(j["sizes"][0]["size"], 65536);
+  ASSERT_TRUE(fs::is_regular_file(wisdom));
+  EXPECT_EQ(Run("tune-fft --wisdom " + wisdom + " --size 1").status, 2);
+
+  auto tuned = Run(psd, "TRACKWAVE_FFT_WISDOM=" + wisdom);
+  ASSERT_EQ(tuned.status, 0) << tuned.err;
+  EXPECT_EQ(tuned.err.find("warning"), std::string::npos) << tuned.err;
+  const auto a = nlohmann::json::parse(plain.out)["psd"], b = nlohmann::json::parse(tuned.out)["psd"];
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_GT(a.size(), 100u);
+  double peak = 0;
+  for (const auto& p : a) peak = std::max(peak, p["psd_mm2_per_cpm"].get<double>());
+  // Plans differ in their order of sums: each bin rounds to about 1e-16 of the largest, not bit
+  // for bit.
+  for (std::size_t k = 0; k < a.size(); ++k)
+    EXPECT_NEAR(b[k]["psd_mm2_per_cpm"].get<double>(), a[k]["psd_mm2_per_cpm"].get<double>(), 1e-12 * peak) << k;
+
+  const std::string foreign = Write("foreign", "not wisdom\n");
+  auto w = Run(psd, "TRACKWAVE_FFT_WISDOM=" + foreign);
+  EXPECT_EQ(w.status, 0) << w.err;
+  EXPECT_NE(w.err.find("not FFTW wisdom"), std::string::npos) << w.err;
 }
 
 TEST_F(Cli, ModalSimulateThresholdsInterfaces) {

@@ -2,6 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <complex>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <unistd.h>
 
 #include "trackwave/core/units.hpp"
 #include "trackwave/dsp/fft.hpp"
@@ -37,6 +42,45 @@ TEST(Fft, SinusoidLandsInItsBinAndParsevalHolds) {
   double energy_f = std::norm(fft.spectrum()[0]) + std::norm(fft.spectrum()[n / 2]);
   for (std::size_t k = 1; k < n / 2; ++k) energy_f += 2 * std::norm(fft.spectrum()[k]);
   EXPECT_NEAR(energy_f / n, energy_t, 1e-9 * energy_t);
+}
+
+// FFTW wisdom (`trackwave tune-fft`): a missing or foreign file changes nothing; a tuned one is
+// read back, and the plans it gives compute the same transform. Size 1280 is used by no other
+// test in this binary, so its plan is made after the wisdom is read.
+TEST(FftWisdom, TunedPlansAreReadBackAndTransformTheSame) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("trackwave_wisdom_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  EXPECT_EQ(ImportFftWisdom((dir / "absent").string()), WisdomImport::kMissing);
+  {
+    std::ofstream((dir / "foreign").string()) << "not wisdom\n";
+  }
+  EXPECT_EQ(ImportFftWisdom((dir / "foreign").string()), WisdomImport::kInvalid);
+
+  const std::size_t n = 1280;
+  const std::string path = (dir / "sub" / "wisdom").string();  // its folder is made
+  const auto tuned = TuneFftWisdom({n}, path);
+  ASSERT_EQ(tuned.size(), 1u);
+  EXPECT_EQ(tuned[0].size, n);
+  EXPECT_GT(tuned[0].estimate_s, 0);
+  EXPECT_GT(tuned[0].measured_s, 0);
+  EXPECT_FALSE(fs::exists(path + ".part"));
+  ASSERT_EQ(ImportFftWisdom(path), WisdomImport::kImported);
+
+  // The spectrum of a sum of two cosines against the DFT written out.
+  RealFft fft(n);
+  std::vector<double> x(n);
+  for (std::size_t i = 0; i < n; ++i)
+    x[i] = std::cos(2 * units::kPi * 7 * i / n) + 0.5 * std::cos(2 * units::kPi * 101 * i / n + 0.3);
+  std::copy(x.begin(), x.end(), fft.real());
+  fft.Forward();
+  for (std::size_t k : {0u, 7u, 100u, 101u, 640u}) {
+    std::complex<double> sum = 0;
+    for (std::size_t i = 0; i < n; ++i) sum += x[i] * std::polar(1.0, -2 * units::kPi * double(k * i % n) / n);
+    // The sum over 1280 terms of size 1 rounds to about 1e-12 in either order.
+    EXPECT_NEAR(std::abs(fft.spectrum()[k] - sum), 0.0, 1e-9) << "bin " << k;
+  }
+  fs::remove_all(dir);
 }
 
 TEST(Fft, FastSizes) {

@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// A real-to-complex FFT of fixed size over FFTW (Frigo & Johnson 2005). Plans are made once
-/// per size with FFTW_ESTIMATE under a global lock (FFTW's planner is not thread-safe) and
-/// reused; each RealFft owns its buffers, so instances can run on several threads.
+/// per size under a global lock (FFTW's planner is not thread-safe) and reused; each RealFft
+/// owns its buffers, so instances can run on several threads. A plan comes from FFTW wisdom
+/// when it has been read (ImportFftWisdom) and knows the size, else from FFTW_ESTIMATE.
 #include <complex>
 #include <cstddef>
+#include <string>
 #include <vector>
 
 namespace trackwave::dsp {
@@ -33,6 +35,30 @@ class RealFft {
   void* forward_;
   void* inverse_;
 };
+
+/// FFTW wisdom: plans FFTW_MEASURE found fastest on this machine, kept in a file
+/// (`trackwave tune-fft`). ESTIMATE's guess is up to about 1.8x slower for the band-pass
+/// blocks (docs/performance.md). The transforms are the same to rounding (about 1e-16
+/// relative), not bit for bit.
+enum class WisdomImport { kImported, kMissing, kInvalid };
+
+/// Reads the wisdom in `path` (call before the first transform; later plans of the sizes it
+/// knows use it). A missing file is kMissing; one FFTW cannot read (another FFTW version, not
+/// wisdom) is kInvalid and changes nothing.
+WisdomImport ImportFftWisdom(const std::string& path);
+
+struct TunedFft {
+  std::size_t size;
+  double estimate_s;  ///< a forward + inverse pair with FFTW_ESTIMATE's plans
+  double measured_s;  ///< the same with FFTW_MEASURE's
+};
+
+/// Times FFTW_ESTIMATE's plans for `sizes`, reads the wisdom already in `path` (if FFTW can),
+/// measures plans for `sizes` (FFTW_MEASURE: seconds per size at 65536 points) and writes all
+/// the wisdom to `path`, replacing it whole. Call it before any ImportFftWisdom (estimate_s
+/// would time the wisdom's plans). Throws ConfigError for a size FFTW cannot take, StorageError
+/// when `path` cannot be written.
+std::vector<TunedFft> TuneFftWisdom(const std::vector<std::size_t>& sizes, const std::string& path);
 
 /// The smallest size >= n whose factors are 2, 3, 5 and 7 (fast for FFTW).
 std::size_t FastFftSize(std::size_t n);
