@@ -100,6 +100,11 @@ report::ReportInput GatherReport(const store::Database& db, long long run_id, co
     r.band_max_m = resp->band_max_m;
     r.allowable_z_ms2 = resp->allowable_z_ms2;
     r.allowable_y_ms2 = resp->allowable_y_ms2;
+    try {
+      for (const auto& w : nlohmann::json::parse(resp->warnings_json)) in.warnings.push_back("response: " + w.get<std::string>());
+    } catch (const nlohmann::json::exception&) {
+      in.warnings.push_back("the response scoring's warnings could not be read");
+    }
     for (const auto& s : resp->sections)
       r.sections.push_back({s.section_start_m, s.section_end_m, s.status, units::MsToKmh(s.speed_ms), s.max_acc_z_ms2[0],
                             s.max_acc_y_ms2[0], s.sperling_wz_z, s.severity});

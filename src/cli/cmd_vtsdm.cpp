@@ -392,10 +392,21 @@ int RunSimulate(const std::vector<std::string>& args, Context& ctx) {
       history_file->Commit();
     }
     for (const auto& w : m.warnings) ctx.Info("warning: " + w);
-    long long bad = 0;
-    for (const auto& s : m.segments) bad += s.status != "ok";
-    const std::string status = bad ? "not_converged" : "ok";
-    const std::string message = bad ? fmt::format("{} of {} segments did not converge", bad, m.segments.size()) : "";
+    // Leaving the model's range is named first (as a run's own status does): it is the cause
+    // when both happen.
+    long long outside = 0, not_converged = 0;
+    for (const auto& s : m.segments) {
+      outside += s.status == "outside_model";
+      not_converged += s.status != "ok" && s.status != "outside_model";
+    }
+    const std::string status = outside ? "outside_model" : not_converged ? "not_converged" : "ok";
+    std::string message;
+    if (outside)
+      message = fmt::format("{} of {} segments left the model's range of validity (outside_model)", outside,
+                            m.segments.size());
+    if (not_converged)
+      message += fmt::format("{}{} of {} segments did not converge", message.empty() ? "" : "; ", not_converged,
+                             m.segments.size());
     input["band_m"] = {m.band.min_wavelength_m, m.band.max_wavelength_m};
     input["filter"] = "zero-phase Butterworth magnitude, order 4 (as filter); masked samples bridged linearly";
     input["between_samples"] = "natural cubic spline (C2)";

@@ -372,12 +372,20 @@ std::string RenderHtml(const ReportInput& in) {
   if (in.response) {
     const auto& r = *in.response;
     std::size_t scored = 0;
-    for (const auto& sr : r.sections) scored += sr.status == "scored";
+    std::map<std::string, int> unscored;  // by status: outside_model and not_converged apart
+    for (const auto& sr : r.sections) {
+      scored += sr.status == "scored";
+      if (sr.status != "scored") ++unscored[sr.status];
+    }
+    std::string why;
+    for (const auto& [status, count] : unscored)
+      why += fmt::format("{}{} {}", why.empty() ? " (not scored: " : ", ", count, Escape(status));
+    if (!why.empty()) why += ")";
     h += Meta("Response scoring",
               fmt::format("{} over the measured geometry, {} engine, {} track, band {:g}-{:g} m; allowable carbody "
-                          "acceleration {:.2f} m/s&sup2; vertical, {:.2f} m/s&sup2; lateral; {} of {} sections scored",
+                          "acceleration {:.2f} m/s&sup2; vertical, {:.2f} m/s&sup2; lateral; {} of {} sections scored{}",
                           Escape(r.vehicle), Escape(r.engine), Escape(r.track), r.band_min_m, r.band_max_m,
-                          r.allowable_z_ms2, r.allowable_y_ms2, scored, r.sections.size()));
+                          r.allowable_z_ms2, r.allowable_y_ms2, scored, r.sections.size(), why));
   } else {
     h += Meta("Response scoring", "not done (trackwave analyze --vehicle scores the predicted carbody acceleration)");
   }

@@ -286,6 +286,16 @@ ResponseAnalysis ScoreResponse(const TrackRecord& record, const ResponseOptions&
     }
   }
 
+  // A section whose time-engine run failed: "outside_model" (a wheelset beyond the flange
+  // clearance or a non-finite state, docs/model.md "Range of validity") or "not_converged"
+  // (Newton), counted apart; the run's message is the reason.
+  auto unscored_by_model = [&](SectionResponse& sr, const std::string& status, const std::string& message) {
+    const bool outside = status == "outside_model";
+    sr.status = outside ? "outside_model" : "not_converged";
+    sr.reason = "time engine: " + message;
+    ++(outside ? out.outside_model_sections : out.not_converged_sections);
+    out.sections.push_back(sr);
+  };
   std::map<double, long long> speed_use;
   const double h0 = record.segments.front().spacing_m;
   const double expected = L / h0;
@@ -335,10 +345,7 @@ ResponseAnalysis ScoreResponse(const TrackRecord& record, const ResponseOptions&
     if (sr.window_start_m > sr.window_end_m) std::swap(sr.window_start_m, sr.window_end_m);
     for (std::size_t i = best->k0; i < best->k1; ++i) sr.bridged_samples += ps.bridged[i];
     if (r.status != "ok") {
-      sr.status = "not_converged";
-      sr.reason = "time engine: " + r.message;
-      ++out.not_converged_sections;
-      out.sections.push_back(sr);
+      unscored_by_model(sr, r.status, r.message);
       continue;
     }
     sr.status = "scored";
@@ -368,10 +375,7 @@ ResponseAnalysis ScoreResponse(const TrackRecord& record, const ResponseOptions&
       sr.frf_max_acc_z_ms2 = sr.max_acc_z_ms2[0];
       sr.engine = "time";
       if (t.status != "ok") {
-        sr.status = "not_converged";
-        sr.reason = "time engine: " + t.message;
-        ++out.not_converged_sections;
-        out.sections.push_back(sr);
+        unscored_by_model(sr, t.status, t.message);
         continue;
       }
       // Shift the window's series back onto the segment's indices.
@@ -407,6 +411,14 @@ ResponseAnalysis ScoreResponse(const TrackRecord& record, const ResponseOptions&
     }
     out.sections.push_back(sr);
   }
+  if (out.outside_model_sections > 0)
+    out.warnings.push_back(fmt::format(
+        "{} sections not scored (outside_model): the time engine's run left the model's range of validity (a wheelset "
+        "beyond the flange clearance of {:.1f} mm, or a non-finite state; docs/model.md \"Range of validity\")",
+        out.outside_model_sections, units::MToMm(options.vehicle.flange_clearance_m)));
+  if (out.not_converged_sections > 0)
+    out.warnings.push_back(fmt::format("{} sections not scored (not_converged): time-engine steps did not converge",
+                                       out.not_converged_sections));
 
   // The series at the most used speed, in the recording's frame, for reports.
   if (!speed_use.empty()) {

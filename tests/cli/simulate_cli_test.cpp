@@ -215,4 +215,49 @@ TEST_F(SimulateCli, SectionsShowTheMeasuredCarbodyAccelerationBesideThePredictio
   EXPECT_NE(r.out.find("0.299"), std::string::npos) << r.out;
 }
 
+TEST_F(SimulateCli, RunsOutsideTheModelAreShownAndStoredAsOutsideModel) {
+  // The CRH380 with a flange clearance of 1 um: the 2 mm alignment wave moves the wheelsets
+  // further than that relative to the track, so every time-engine run leaves the model
+  // (docs/model.md "Range of validity"). analyze must count, store and list those sections as
+  // outside_model (they read not_converged before), and simulate must say outside_model.
+  auto text = trackwave::testing::SlurpFile(fs::path(TRACKWAVE_SOURCE_DIR) / "sample_data/vehicles/crh380.toml");
+  const std::string line = "flange_clearance_m = 0.009";
+  ASSERT_NE(text.find(line), std::string::npos);
+  text.replace(text.find(line), line.size(), "flange_clearance_m = 0.000001");
+  const auto vehicle = (dir_ / "tight.toml").string();
+  std::ofstream(vehicle) << text;
+  const auto rec = Recording("rec.csv", false);
+  const auto db = (dir_ / "t.db").string();
+  ASSERT_EQ(Run("ingest " + rec + " --db " + db).status, 0);
+  auto r = Run("analyze --db " + db + " --run 1 --vehicle " + vehicle +
+               " --engine time --line-speed-kmh 350 --format json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto a = nlohmann::json::parse(r.out)["runs"][0];
+  const auto& by_status = a["response"]["sections_by_status"];
+  ASSERT_TRUE(by_status.contains("outside_model")) << by_status.dump();
+  EXPECT_GE(by_status["outside_model"].get<int>(), 3) << by_status.dump();
+  EXPECT_FALSE(by_status.contains("not_converged")) << by_status.dump();
+  bool warned = false;
+  for (const auto& w : a["warnings"]) warned |= w.get<std::string>().find("(outside_model)") != std::string::npos;
+  EXPECT_TRUE(warned) << a["warnings"].dump();
+  r = Run("sections --db " + db + " --run 1 --format json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  int outside = 0;
+  const auto sections = nlohmann::json::parse(r.out);
+  for (const auto& s : sections["sections"]) {
+    if (s["response"].is_null()) continue;
+    EXPECT_NE(s["response"]["status"], "not_converged") << s.dump();
+    if (s["response"]["status"] != "outside_model") continue;
+    ++outside;
+    EXPECT_NE(s["response"]["reason"].get<std::string>().find("beyond the flange clearance"), std::string::npos);
+  }
+  EXPECT_EQ(outside, by_status["outside_model"].get<int>());
+  r = Run("simulate --vehicle " + vehicle + " --speed 350 --track rigid --format json --input " + rec);
+  EXPECT_EQ(r.status, 1) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "outside_model");
+  EXPECT_EQ(j["message"], "1 of 1 segments left the model's range of validity (outside_model)");
+  EXPECT_EQ(j["segments"][0]["status"], "outside_model");
+}
+
 }  // namespace

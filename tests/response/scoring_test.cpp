@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Response scoring (response::ScoreResponse): the `auto` engine, and the measured carbody
 // acceleration beside the predicted one.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -256,6 +257,55 @@ TEST(ResponseScoring, FirstScoredSectionAfterALeadInReadsAsTheTrackFurtherOn) {
   // by +-50 % from section to section, so only the mean over the seeds is tested): before, the
   // first section after the lead-in averaged 0.79 of the median (9 seeds).
   EXPECT_NEAR(sum_median / seeds, 1.0, 0.15);
+}
+
+TEST(ResponseScoring, SectionsWhoseRunLeftTheModelAreMarkedOutsideModelNotNotConverged) {
+  // A flange clearance of 1 um: the 0.5 mm alignment wave moves every wheelset further than
+  // that relative to the track (by tenths of a millimetre), so each time-engine run leaves the
+  // model's range of validity (docs/model.md) and its sections must read outside_model, with
+  // the run's message as the reason, counted apart from not_converged. Before, they read
+  // not_converged.
+  const TrackRecord r = DefectRecord();
+  for (Engine e : {Engine::kTime, Engine::kAuto}) {
+    auto o = Options(e, false);
+    o.vehicle.flange_clearance_m = 1e-6;
+    const auto a = ScoreResponse(r, o);
+    long long outside = 0, scored = 0;
+    for (const auto& s : a.sections) {
+      EXPECT_NE(s.status, "not_converged") << s.section_start_m << ": " << s.reason;
+      if (s.status == "scored") ++scored;
+      if (s.status != "outside_model") continue;
+      ++outside;
+      EXPECT_EQ(s.reason.rfind("time engine: wheelset ", 0), 0u) << s.reason;
+      EXPECT_NE(s.reason.find("beyond the flange clearance of 0.0 mm"), std::string::npos) << s.reason;
+    }
+    EXPECT_EQ(a.outside_model_sections, outside);
+    EXPECT_EQ(a.not_converged_sections, 0);
+    if (e == Engine::kTime) {
+      EXPECT_GE(outside, 5);  // every section past the lead-in and settling length
+      EXPECT_EQ(scored, 0);
+    } else {
+      // auto: only the sections at or above the watch level go to the time engine.
+      EXPECT_GE(outside, 2);
+      EXPECT_GE(scored, 5);
+    }
+    bool warned = false;
+    for (const auto& w : a.warnings)
+      warned |= w.find(fmt::format("{} sections not scored (outside_model)", outside)) != std::string::npos;
+    EXPECT_TRUE(warned) << ::testing::PrintToString(a.warnings);
+  }
+  // Newton failing inside the clearance stays not_converged, counted on its own.
+  auto o = Options(Engine::kTime, false);
+  o.newmark.max_iterations = 1;
+  const auto a = ScoreResponse(r, o);
+  long long not_converged = 0;
+  for (const auto& s : a.sections) {
+    EXPECT_NE(s.status, "outside_model") << s.section_start_m << ": " << s.reason;
+    not_converged += s.status == "not_converged";
+  }
+  EXPECT_GE(not_converged, 5);
+  EXPECT_EQ(a.not_converged_sections, not_converged);
+  EXPECT_EQ(a.outside_model_sections, 0);
 }
 
 }  // namespace

@@ -44,7 +44,7 @@ struct ResponseSeries {
   std::vector<double> q_over_p;          ///< max over the wheels of |Q| / P
   std::vector<double> min_wheel_load_n;
   std::vector<double> rail_deflection_m; ///< largest downward rail deflection under a wheel (time engine, flexible track)
-  std::string status = "ok";             ///< "ok" or "not_converged" (time engine)
+  std::string status = "ok";             ///< "ok", "outside_model" or "not_converged" (time engine)
   std::string message;
   long long steps = 0, not_converged_steps = 0;
 };
@@ -112,7 +112,9 @@ class LinearisedVehicle {
 
 /// The time engine. `options.sensors` is ignored (the bogie points are always recorded);
 /// options.lead_in_m is how far before u = 0 the leading wheelset starts, in static equilibrium
-/// on level track (the input is zero there). status "not_converged" if any step was not.
+/// on level track (the input is zero there). status as SimulationResult's: "outside_model"
+/// when a wheelset left the flange clearance (or the state stopped being finite), else
+/// "not_converged" if any step was not.
 ResponseSeries SimulateTrackInput(const VehicleParameters& vehicle, const RailInput& input,
                                   const SimulationOptions& options);
 
