@@ -7,8 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common.hpp"
-#include "trackwave/dsp/bandpass.hpp"
-#include "trackwave/dsp/fft.hpp"
+#include "trackwave/app/fft_wisdom.hpp"
 
 namespace trackwave::cli {
 
@@ -45,16 +44,14 @@ int RunTuneFft(const std::vector<std::string>& args, Context& ctx) {
   else if (default_path) path = *default_path;
   else throw UsageError("tune-fft: no place for the wisdom (TRACKWAVE_FFT_WISDOM is empty and HOME unset): give --wisdom F");
 
-  // The sizes a batch transforms: the band-pass blocks, and the Welch windows of the default
-  // 400 m at the usual sample spacings (0.125 to 1 m).
-  std::vector<std::size_t> sizes{dsp::kBandpassBlockFft, 3200, 1600, 800, 400};
+  std::vector<std::size_t> sizes = app::BatchFftSizes();
   if (vm.count("size")) {
     for (long long n : vm["size"].as<std::vector<long long>>()) {
       if (n < 2 || n > (1LL << 28)) throw UsageError(fmt::format("--size {}: expected 2 to {}", n, 1LL << 28));
       sizes.push_back(static_cast<std::size_t>(n));
     }
   }
-  const auto tuned = dsp::TuneFftWisdom(sizes, path);
+  const auto tuned = app::TuneFftWisdom(sizes, path);
   if (format == "json") {
     nlohmann::json rows = nlohmann::json::array();
     for (const auto& t : tuned)

@@ -10,7 +10,7 @@
 #include "trackwave/core/trace.hpp"
 #include "trackwave/core/error.hpp"
 #include "trackwave/core/version.hpp"
-#include "trackwave/dsp/fft.hpp"
+#include "trackwave/app/fft_wisdom.hpp"
 
 namespace {
 
@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
   // plans (tune-fft reads it itself). An unreadable file is only a warning: plans fall back to
   // FFTW_ESTIMATE, which gives the same results a little slower.
   if (name != "tune-fft") {
-    if (const auto wisdom = cli::FftWisdomPath(); wisdom && dsp::ImportFftWisdom(*wisdom) == dsp::WisdomImport::kInvalid)
+    if (const auto wisdom = cli::FftWisdomPath(); wisdom && app::LoadFftWisdom(*wisdom) == app::WisdomFile::kInvalid)
       std::cerr << "trackwave: warning: " << *wisdom << ": not FFTW wisdom this FFTW can read (ignored; "
                 << "`trackwave tune-fft` writes it again)\n";
   }

@@ -3,9 +3,8 @@
 
 #include <fftw3.h>
 
+#include <algorithm>
 #include <chrono>
-#include <cstdio>
-#include <filesystem>
 #include <limits>
 #include <map>
 #include <memory>
@@ -13,7 +12,6 @@
 #include <new>
 #include <stdexcept>
 #include <string>
-#include <system_error>
 #include <type_traits>
 
 #include "trackwave/core/error.hpp"
@@ -43,7 +41,7 @@ struct Plans {
 };
 
 // FFTW's planner state: it is not thread-safe, so plans are made, and wisdom read, under one
-// lock. `wise`: wisdom was read (ImportFftWisdom), so a size it knows gets its measured plan.
+// lock. `wise`: wisdom was imported (ImportFftWisdom), so a size it knows gets its measured plan.
 struct Planner {
   std::mutex mutex;
   std::map<std::size_t, Plans> cache;
@@ -141,50 +139,29 @@ void RealFft::Inverse() {
   fftw_execute_dft_c2r(static_cast<fftw_plan>(inverse_), static_cast<fftw_complex*>(complex_), real_);
 }
 
-WisdomImport ImportFftWisdom(const std::string& path) {
+bool ImportFftWisdom(const std::string& wisdom) {
   Planner& planner = ThePlanner();
   std::lock_guard<std::mutex> lock(planner.mutex);
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) return WisdomImport::kMissing;
-  if (!fftw_import_wisdom_from_filename(path.c_str())) return WisdomImport::kInvalid;
+  if (!fftw_import_wisdom_from_string(wisdom.c_str())) return false;
   planner.wise = true;
-  return WisdomImport::kImported;
+  return true;
 }
 
-std::vector<TunedFft> TuneFftWisdom(const std::vector<std::size_t>& sizes, const std::string& path) {
-  namespace fs = std::filesystem;
-  std::vector<TunedFft> out;
-  {
-    Planner& planner = ThePlanner();
-    std::lock_guard<std::mutex> lock(planner.mutex);
-    for (std::size_t n : sizes)
-      if (n == 0 || n > static_cast<std::size_t>(std::numeric_limits<int>::max()))
-        throw ConfigError("FFT size " + std::to_string(n) + ": expected 1 to " + std::to_string(std::numeric_limits<int>::max()));
-    // FFTW_ESTIMATE's plans first: once wisdom is loaded an ESTIMATE request gets its plan too.
-    for (std::size_t n : sizes) out.push_back({n, TimedPair(n, FFTW_ESTIMATE).Seconds(), 0.0});
-    // The wisdom already there is kept; a file FFTW cannot read is replaced.
-    std::error_code ec;
-    if (fs::is_regular_file(path, ec)) fftw_import_wisdom_from_filename(path.c_str());
-    for (auto& t : out) t.measured_s = TimedPair(t.size, FFTW_MEASURE).Seconds();  // adds it to the wisdom
-    char* text = fftw_export_wisdom_to_string();
-    if (!text) throw std::runtime_error("FFTW could not export its wisdom");
-    const std::string wisdom(text);
-    fftw_free(text);
-    // Written beside the file and renamed over it: a reader never sees half of it.
-    const fs::path target(path);
-    if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
-    if (ec) throw StorageError(path + ": cannot create its directory: " + ec.message());
-    const fs::path tmp = target.string() + ".part";
-    std::FILE* f = std::fopen(tmp.c_str(), "wb");
-    if (!f) throw StorageError(tmp.string() + ": cannot write");
-    const bool written = std::fwrite(wisdom.data(), 1, wisdom.size(), f) == wisdom.size();
-    if (std::fclose(f) != 0 || !written) {
-      fs::remove(tmp, ec);
-      throw StorageError(tmp.string() + ": cannot write");
-    }
-    fs::rename(tmp, target, ec);
-    if (ec) throw StorageError(path + ": cannot write: " + ec.message());
-  }
+FftTuning TuneFft(const std::vector<std::size_t>& sizes, const std::string& known_wisdom) {
+  FftTuning out;
+  Planner& planner = ThePlanner();
+  std::lock_guard<std::mutex> lock(planner.mutex);
+  for (std::size_t n : sizes)
+    if (n == 0 || n > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+      throw ConfigError("FFT size " + std::to_string(n) + ": expected 1 to " + std::to_string(std::numeric_limits<int>::max()));
+  // FFTW_ESTIMATE's plans first: once wisdom is loaded an ESTIMATE request gets its plan too.
+  for (std::size_t n : sizes) out.sizes.push_back({n, TimedPair(n, FFTW_ESTIMATE).Seconds(), 0.0});
+  if (!known_wisdom.empty()) fftw_import_wisdom_from_string(known_wisdom.c_str());  // unreadable: replaced
+  for (auto& t : out.sizes) t.measured_s = TimedPair(t.size, FFTW_MEASURE).Seconds();  // adds it to the wisdom
+  char* text = fftw_export_wisdom_to_string();
+  if (!text) throw std::runtime_error("FFTW could not export its wisdom");
+  out.wisdom = text;
+  fftw_free(text);
   return out;
 }
 

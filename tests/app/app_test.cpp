@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "trackwave/app/analyse.hpp"
+#include "trackwave/app/fft_wisdom.hpp"
 #include "trackwave/app/ingest.hpp"
 #include "trackwave/app/psd.hpp"
 #include "trackwave/app/tables.hpp"
@@ -43,6 +44,23 @@ class App : public ::testing::Test {
   std::string Db() const { return (dir_ / "t.db").string(); }
   fs::path dir_;
 };
+
+// The wisdom file of `trackwave tune-fft`: written whole (its folder made, nothing left beside
+// it), kept across tunings, read back; missing and foreign files are told apart.
+TEST_F(App, FftWisdomFileIsWrittenWholeAndReadBack) {
+  EXPECT_EQ(LoadFftWisdom((dir_ / "absent").string()), WisdomFile::kMissing);
+  EXPECT_EQ(LoadFftWisdom(Write("foreign", "not wisdom\n")), WisdomFile::kInvalid);
+  const std::string path = (dir_ / "cache" / "trackwave" / "fftw-wisdom").string();
+  const auto first = TuneFftWisdom({96}, path);
+  ASSERT_EQ(first.size(), 1u);
+  EXPECT_EQ(first[0].size, 96u);
+  EXPECT_FALSE(fs::exists(path + ".part"));
+  const auto size_after_one = fs::file_size(path);
+  TuneFftWisdom({120}, path);  // adds to what the file holds
+  EXPECT_GT(fs::file_size(path), size_after_one);
+  EXPECT_EQ(LoadFftWisdom(path), WisdomFile::kImported);
+  EXPECT_THROW(TuneFftWisdom({96}, (dir_ / "foreign" / "x").string()), StorageError);  // a file as folder
+}
 
 TEST_F(App, IngestStoresOnceByContentAndKeepsProvenance) {
   store::Database db(Db());

@@ -3,11 +3,9 @@
 
 #include <cmath>
 #include <complex>
-#include <filesystem>
-#include <fstream>
 #include <string>
-#include <unistd.h>
 
+#include "trackwave/core/error.hpp"
 #include "trackwave/core/units.hpp"
 #include "trackwave/dsp/fft.hpp"
 #include "trackwave/dsp/generator.hpp"
@@ -44,28 +42,20 @@ TEST(Fft, SinusoidLandsInItsBinAndParsevalHolds) {
   EXPECT_NEAR(energy_f / n, energy_t, 1e-9 * energy_t);
 }
 
-// FFTW wisdom (`trackwave tune-fft`): a missing or foreign file changes nothing; a tuned one is
-// read back, and the plans it gives compute the same transform. Size 1280 is used by no other
-// test in this binary, so its plan is made after the wisdom is read.
-TEST(FftWisdom, TunedPlansAreReadBackAndTransformTheSame) {
-  namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / ("trackwave_wisdom_" + std::to_string(getpid()));
-  fs::create_directories(dir);
-  EXPECT_EQ(ImportFftWisdom((dir / "absent").string()), WisdomImport::kMissing);
-  {
-    std::ofstream((dir / "foreign").string()) << "not wisdom\n";
-  }
-  EXPECT_EQ(ImportFftWisdom((dir / "foreign").string()), WisdomImport::kInvalid);
-
+// FFTW wisdom (`trackwave tune-fft`): text FFTW cannot read changes nothing; tuned wisdom is
+// imported, and the plans it gives compute the same transform. Size 1280 is used by no other
+// test in this binary, so its plan is made after the import.
+TEST(FftWisdom, TunedPlansAreImportedAndTransformTheSame) {
+  EXPECT_FALSE(ImportFftWisdom("not wisdom\n"));
   const std::size_t n = 1280;
-  const std::string path = (dir / "sub" / "wisdom").string();  // its folder is made
-  const auto tuned = TuneFftWisdom({n}, path);
-  ASSERT_EQ(tuned.size(), 1u);
-  EXPECT_EQ(tuned[0].size, n);
-  EXPECT_GT(tuned[0].estimate_s, 0);
-  EXPECT_GT(tuned[0].measured_s, 0);
-  EXPECT_FALSE(fs::exists(path + ".part"));
-  ASSERT_EQ(ImportFftWisdom(path), WisdomImport::kImported);
+  const auto tuning = TuneFft({n}, "");
+  ASSERT_EQ(tuning.sizes.size(), 1u);
+  EXPECT_EQ(tuning.sizes[0].size, n);
+  EXPECT_GT(tuning.sizes[0].estimate_s, 0);
+  EXPECT_GT(tuning.sizes[0].measured_s, 0);
+  EXPECT_NE(tuning.wisdom.find("fftw_wisdom"), std::string::npos) << tuning.wisdom;
+  ASSERT_TRUE(ImportFftWisdom(tuning.wisdom));
+  EXPECT_THROW(TuneFft({0}, ""), ConfigError);
 
   // The spectrum of a sum of two cosines against the DFT written out.
   RealFft fft(n);
@@ -77,10 +67,9 @@ TEST(FftWisdom, TunedPlansAreReadBackAndTransformTheSame) {
   for (std::size_t k : {0u, 7u, 100u, 101u, 640u}) {
     std::complex<double> sum = 0;
     for (std::size_t i = 0; i < n; ++i) sum += x[i] * std::polar(1.0, -2 * units::kPi * double(k * i % n) / n);
-    // The sum over 1280 terms of size 1 rounds to about 1e-12 in either order.
+    // Sums of 1280 terms of size 1 round to about 1e-12 in either order.
     EXPECT_NEAR(std::abs(fft.spectrum()[k] - sum), 0.0, 1e-9) << "bin " << k;
   }
-  fs::remove_all(dir);
 }
 
 TEST(Fft, FastSizes) {

@@ -19,6 +19,19 @@ void BM_ParseCsv(benchmark::State& state) {
 }
 BENCHMARK(BM_ParseCsv)->Unit(benchmark::kMillisecond);
 
+// The file as the batch reads it: streamed from disk in 1 MiB chunks, hashed (SHA-256) on the
+// reading thread, parsed by range(0) threads.
+std::string g_path;
+void BM_ParseFile(benchmark::State& state) {
+  const auto profile = trackwave::io::CanonicalProfile();
+  for (auto _ : state) {
+    std::string sha;
+    benchmark::DoNotOptimize(trackwave::io::ParseFile(g_path, profile, static_cast<unsigned>(state.range(0)), &sha));
+  }
+  state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * g_bytes.size()));
+}
+BENCHMARK(BM_ParseFile)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 void BM_ParseAndValidate(benchmark::State& state) {
   const auto profile = trackwave::io::CanonicalProfile();
   for (auto _ : state)
@@ -48,6 +61,7 @@ int main(int argc, char** argv) {
   std::string file = "build/bench/line_100km.csv";
   for (int i = 1; i + 1 < argc; ++i)
     if (std::strcmp(argv[i], "--file") == 0) file = argv[i + 1];
+  g_path = file;
   g_bytes = trackwave::io::ReadFileBytes(file);
   std::cerr << file << ": " << g_bytes.size() << " bytes\n";
   benchmark::Initialize(&argc, argv);

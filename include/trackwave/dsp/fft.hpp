@@ -3,7 +3,7 @@
 /// A real-to-complex FFT of fixed size over FFTW (Frigo & Johnson 2005). Plans are made once
 /// per size under a global lock (FFTW's planner is not thread-safe) and reused; each RealFft
 /// owns its buffers, so instances can run on several threads. A plan comes from FFTW wisdom
-/// when it has been read (ImportFftWisdom) and knows the size, else from FFTW_ESTIMATE.
+/// when some has been imported (ImportFftWisdom) that knows the size, else from FFTW_ESTIMATE.
 #include <complex>
 #include <cstddef>
 #include <string>
@@ -36,29 +36,31 @@ class RealFft {
   void* inverse_;
 };
 
-/// FFTW wisdom: plans FFTW_MEASURE found fastest on this machine, kept in a file
-/// (`trackwave tune-fft`). ESTIMATE's guess is up to about 1.8x slower for the band-pass
-/// blocks (docs/performance.md). The transforms are the same to rounding (about 1e-16
-/// relative), not bit for bit.
-enum class WisdomImport { kImported, kMissing, kInvalid };
-
-/// Reads the wisdom in `path` (call before the first transform; later plans of the sizes it
-/// knows use it). A missing file is kMissing; one FFTW cannot read (another FFTW version, not
-/// wisdom) is kInvalid and changes nothing.
-WisdomImport ImportFftWisdom(const std::string& path);
+/// FFTW wisdom: the plans FFTW_MEASURE found fastest on a machine, as FFTW's text (kept in a
+/// file by app::TuneFftWisdom, `trackwave tune-fft`). ESTIMATE's guess is up to about 1.8x
+/// slower for the band-pass blocks (docs/performance.md). Transforms from either plan are the
+/// same to rounding (about 1e-16 relative), not bit for bit.
+///
+/// Adds `wisdom` to FFTW's (call it before the first transform: later plans of the sizes it
+/// knows come from it). False, and nothing changed, when FFTW cannot read it (not wisdom, or
+/// another FFTW version's).
+bool ImportFftWisdom(const std::string& wisdom);
 
 struct TunedFft {
   std::size_t size;
   double estimate_s;  ///< a forward + inverse pair with FFTW_ESTIMATE's plans
   double measured_s;  ///< the same with FFTW_MEASURE's
 };
+struct FftTuning {
+  std::vector<TunedFft> sizes;
+  std::string wisdom;  ///< all of FFTW's wisdom afterwards: `known_wisdom` and these sizes
+};
 
-/// Times FFTW_ESTIMATE's plans for `sizes`, reads the wisdom already in `path` (if FFTW can),
-/// measures plans for `sizes` (FFTW_MEASURE: seconds per size at 65536 points) and writes all
-/// the wisdom to `path`, replacing it whole. Call it before any ImportFftWisdom (estimate_s
-/// would time the wisdom's plans). Throws ConfigError for a size FFTW cannot take, StorageError
-/// when `path` cannot be written.
-std::vector<TunedFft> TuneFftWisdom(const std::vector<std::size_t>& sizes, const std::string& path);
+/// Times FFTW_ESTIMATE's plans for `sizes`, adds `known_wisdom` (if FFTW can read it), then
+/// measures plans for `sizes` (FFTW_MEASURE: seconds per size at 65536 points). Call it before
+/// any ImportFftWisdom (estimate_s would time the wisdom's plans). Throws ConfigError for a
+/// size FFTW cannot take.
+FftTuning TuneFft(const std::vector<std::size_t>& sizes, const std::string& known_wisdom);
 
 /// The smallest size >= n whose factors are 2, 3, 5 and 7 (fast for FFTW).
 std::size_t FastFftSize(std::size_t n);
