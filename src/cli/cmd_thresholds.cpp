@@ -24,7 +24,7 @@ using units::MmToM;
 using units::MsToKmh;
 using units::MToMm;
 
-// NaN (a point not simulated, a run not converged) as null.
+// NaN (a point not simulated, a run not used) as null.
 nlohmann::json Number(double v) { return std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v); }
 
 nlohmann::json RowJson(const vtsdm::ThresholdRowResult& r, bool monotone) {
@@ -46,7 +46,11 @@ nlohmann::json ResultJson(const vtsdm::ThresholdResult& t, bool monotone) {
   for (const auto& r : t.rows) rows.push_back(RowJson(r, monotone));
   for (const auto& s : t.sweep)
     sweep.push_back({{"speed_kmh", Kmh(s.speed_ms)}, {"wavelength_m", s.wavelength_m}, {"a_max_ms2", Number(s.a_max_ms2)},
-                     {"steady_a_max_ms2", s.steady_a_max_ms2}, {"simulated", s.simulated}, {"converged", s.converged}});
+                     {"steady_a_max_ms2", s.steady_a_max_ms2}, {"simulated", s.simulated},
+                     // `converged` (docs/commands.md): false for a run not used, whatever the
+                     // reason; `status` says which (null when not simulated).
+                     {"converged", s.status == "ok"},
+                     {"status", s.simulated ? nlohmann::json(s.status) : nlohmann::json()}});
   const auto& g = t.regression;
   // Equation 7 in the paper's units: k [m/s^2 per mm] against v' [km/h].
   nlohmann::json reg{{"a_max_per_wavelength", g.a_max_per_wavelength},

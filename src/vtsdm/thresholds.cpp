@@ -193,10 +193,16 @@ ThresholdResult ComputeThresholds(const VehicleParameters& vehicle, const Thresh
     if (auto why = o.simulation.track.Validate(); !why.empty()) throw ConfigError("thresholds: track: " + why);
     track = PrepareTrack(o.simulation.track, o.simulation.newmark);
   }
-  // The protocol's a_max (outside the lock); NaN when the run did not converge (never used).
-  auto a_max = [&](std::size_t s, double wavelength, double amplitude) {
+  // The protocol's a_max (outside the lock) and the run's status (SimulationResult): NaN when
+  // the run left the model ("outside_model") or did not converge ("not_converged"): never used.
+  struct Run {
+    double a_max_ms2;
+    std::string status;
+  };
+  auto a_max = [&](std::size_t s, double wavelength, double amplitude) -> Run {
     const double speed = o.speeds_ms[s];
     double value = 0;
+    std::string status = "ok";
     if (!paper) {
       value = amplitude * steady(speed, wavelength);
     } else {
@@ -212,9 +218,21 @@ ThresholdResult ComputeThresholds(const VehicleParameters& vehicle, const Thresh
         run_warnings[s].push_back(fmt::format("{:.0f} km/h, {:g} m, {:g} mm: {}; this run is not used",
                                               units::MsToKmh(speed), wavelength, units::MToMm(amplitude), r.message));
         value = std::nan("");
+        status = r.status;
       }
     }
-    return value;
+    return {value, status};
+  };
+  // What the unused runs among `statuses` ended as, for an error: "2 left the model's range of
+  // validity (outside_model), 1 did not converge".
+  auto why_unused = [](const std::vector<std::string>& statuses) {
+    const auto outside = std::count(statuses.begin(), statuses.end(), "outside_model");
+    const auto others = std::count_if(statuses.begin(), statuses.end(),
+                                      [](const std::string& x) { return x != "ok" && x != "outside_model"; });
+    std::string out;
+    if (outside > 0) out = fmt::format("{} left the model's range of validity (outside_model)", outside);
+    if (others > 0) out += fmt::format("{}{} did not converge", out.empty() ? "" : ", ", others);
+    return out.empty() ? std::string("none was run") : out;
   };
   // Run lengths [s] for the pool's order: the sweeps first (the rest waits for them), then the
   // refinements, then the amplitude runs; the longest first within each.
@@ -230,7 +248,7 @@ ThresholdResult ComputeThresholds(const VehicleParameters& vehicle, const Thresh
     for (std::size_t i = 0; i < nl; ++i) {
       auto& p = result.sweep[s * nl + i];
       p = {o.speeds_ms[s], o.wavelengths_m[i], std::nan(""), o.sweep_amplitude_m * steady(o.speeds_ms[s], o.wavelengths_m[i]),
-           false, true};
+           false, "ok"};
       if (p.steady_a_max_ms2 > result.sweep[s * nl + steady_peak[s]].steady_a_max_ms2) steady_peak[s] = i;
     }
     result.rows[s].speed_ms = o.speeds_ms[s];
@@ -265,6 +283,7 @@ ThresholdResult ComputeThresholds(const VehicleParameters& vehicle, const Thresh
   };
   std::vector<std::vector<char>> amplitude_queued(ns, std::vector<char>(na, 0));
   std::vector<char> amplitude_failed(ns, 0);
+  std::vector<std::vector<std::string>> amplitude_status(ns, std::vector<std::string>(na, "ok"));
   auto amplitude_batch_done = [&](std::size_t s) {  // under the lock
     if (amplitude_failed[s] || !amplitudes_settled(s)) {
       std::vector<std::size_t> rest;
@@ -292,10 +311,11 @@ ThresholdResult ComputeThresholds(const VehicleParameters& vehicle, const Thresh
     if (!planned_already) report(static_cast<std::ptrdiff_t>(runs.size()), false);
     for (std::size_t k : runs)
       pool.Add(kAmplitude + duration(s, row.sensitive_wavelength_m), [&, s, k] {
-        const double a = a_max(s, result.rows[s].sensitive_wavelength_m, o.amplitudes_m[k]);
+        const Run a = a_max(s, result.rows[s].sensitive_wavelength_m, o.amplitudes_m[k]);
         std::lock_guard<std::mutex> lock(mutex);
-        result.rows[s].amplitude_sweep[k].second = a;
-        if (std::isnan(a)) amplitude_failed[s] = 1;
+        result.rows[s].amplitude_sweep[k].second = a.a_max_ms2;
+        amplitude_status[s][k] = a.status;
+        if (a.status != "ok") amplitude_failed[s] = 1;
         report(0, true);
         if (--amplitude_in_flight[s] == 0) amplitude_batch_done(s);
       });
@@ -318,7 +338,7 @@ ThresholdResult ComputeThresholds(const VehicleParameters& vehicle, const Thresh
       const double vertex = ParabolaVertex(x0 - h, y[0], x0, y[1], x0 + h, y[2]);
       if (!std::isnan(vertex)) estimate = std::clamp(vertex, x0 - 2 * h, x0 + 2 * h);  // the parabola holds near its points
     } else {
-      estimate = result.rows[s].sensitive_wavelength_m;  // a run did not converge: the grid value, as without refinement
+      estimate = result.rows[s].sensitive_wavelength_m;  // a run not used: the grid value, as without refinement
     }
     result.rows[s].sensitive_wavelength_continuous_m = std::round(estimate * 10) / 10;
   };
@@ -329,7 +349,7 @@ ThresholdResult ComputeThresholds(const VehicleParameters& vehicle, const Thresh
     refine_in_flight[s] = 3;
     for (int k = 0; k < 3; ++k)
       pool.Add(kRefine + duration(s, x0), [&, s, k, x0, h] {
-        const double y = a_max(s, x0 + (k - 1) * h, o.sweep_amplitude_m);
+        const double y = a_max(s, x0 + (k - 1) * h, o.sweep_amplitude_m).a_max_ms2;
         std::lock_guard<std::mutex> guard(mutex);
         refine_runs[s][k] = y;
         report(0, true);
@@ -344,11 +364,16 @@ ThresholdResult ComputeThresholds(const VehicleParameters& vehicle, const Thresh
     std::size_t best = nl;
     for (std::size_t i = 0; i < nl; ++i) {
       const auto& p = result.sweep[s * nl + i];
-      if (p.simulated && p.converged && (best == nl || p.a_max_ms2 > result.sweep[s * nl + best].a_max_ms2)) best = i;
+      if (p.used() && (best == nl || p.a_max_ms2 > result.sweep[s * nl + best].a_max_ms2)) best = i;
     }
-    if (best == nl)
-      throw NumericalError(fmt::format("{:.0f} km/h: no run of the wavelength sweep converged",
-                                       units::MsToKmh(o.speeds_ms[s])));
+    if (best == nl) {
+      std::vector<std::string> statuses;
+      for (std::size_t i = 0; i < nl; ++i)
+        if (result.sweep[s * nl + i].simulated) statuses.push_back(result.sweep[s * nl + i].status);
+      throw NumericalError(fmt::format("{:.0f} km/h: no run of the wavelength sweep can be used: {} (the warnings name "
+                                       "each run)",
+                                       units::MsToKmh(o.speeds_ms[s]), why_unused(statuses)));
+    }
     auto& row = result.rows[s];
     row.sensitive_wavelength_m = result.sweep[s * nl + best].wavelength_m;
     row.sensitive_wavelength_continuous_m = row.sensitive_wavelength_m;
@@ -358,10 +383,11 @@ ThresholdResult ComputeThresholds(const VehicleParameters& vehicle, const Thresh
       w.push_back(fmt::format("{:.0f} km/h: the largest response is at the edge of the wavelength grid ({:g} m); "
                               "widen the grid", units::MsToKmh(row.speed_ms), row.sensitive_wavelength_m));
     for (std::size_t i = best > 0 ? best - 1 : 0; i <= std::min(nl - 1, best + 1); ++i)
-      if (i != best && !result.sweep[s * nl + i].converged)
-        w.push_back(fmt::format("{:.0f} km/h: the run at {:g} m, next to the sensitive wavelength, did not converge: "
-                                "the sensitive wavelength may be wrong", units::MsToKmh(row.speed_ms),
-                                result.sweep[s * nl + i].wavelength_m));
+      if (const auto& q = result.sweep[s * nl + i]; i != best && q.simulated && !q.used())
+        w.push_back(fmt::format("{:.0f} km/h: the run at {:g} m, next to the sensitive wavelength, {} and is not used: "
+                                "the sensitive wavelength may be wrong", units::MsToKmh(row.speed_ms), q.wavelength_m,
+                                q.status == "outside_model" ? "left the model's range of validity (outside_model)"
+                                                            : "did not converge"));
     const bool refinable = o.refine_evaluations > 0 && best > 0 && best < nl - 1;
     if (!refinable) report(-o.refine_evaluations, false);  // planned at the start
     if (refinable) {
@@ -377,7 +403,7 @@ ThresholdResult ComputeThresholds(const VehicleParameters& vehicle, const Thresh
     const SweepPoint* p = &result.sweep[s * nl];
     std::size_t best = nl;
     for (std::size_t i = 0; i < nl; ++i)
-      if (p[i].simulated && p[i].converged && (best == nl || p[i].a_max_ms2 > p[best].a_max_ms2)) best = i;
+      if (p[i].used() && (best == nl || p[i].a_max_ms2 > p[best].a_max_ms2)) best = i;
     const double peak = p[steady_peak[s]].steady_a_max_ms2;
     std::vector<std::size_t> batch;
     for (std::size_t i = 0; i < nl; ++i) {
@@ -397,10 +423,10 @@ ThresholdResult ComputeThresholds(const VehicleParameters& vehicle, const Thresh
       p.simulated = true;  // queued: not a candidate for the next batch
       pool.Add(kSweep + duration(s, p.wavelength_m), [&, s, i] {
         auto& q = result.sweep[s * nl + i];
-        const double a = a_max(s, q.wavelength_m, o.sweep_amplitude_m);
+        const Run a = a_max(s, q.wavelength_m, o.sweep_amplitude_m);
         std::lock_guard<std::mutex> lock(mutex);
-        q.a_max_ms2 = a;
-        q.converged = !std::isnan(a);
+        q.a_max_ms2 = a.a_max_ms2;
+        q.status = a.status;
         report(0, true);
         if (--in_flight[s] == 0) next_sweep_batch(s);
       });
@@ -430,14 +456,17 @@ ThresholdResult ComputeThresholds(const VehicleParameters& vehicle, const Thresh
   }
 
   // 5. The linear factor per speed.
-  for (auto& row : result.rows) {
-    // k: least squares through the origin over the converged runs; linearity by R^2 of that fit.
+  for (std::size_t s = 0; s < ns; ++s) {
+    auto& row = result.rows[s];
+    // k: least squares through the origin over the runs used (those that ended ok); linearity by
+    // R^2 of that fit.
     std::vector<std::pair<double, double>> used;
     for (auto xy : row.amplitude_sweep)
       if (!std::isnan(xy.second)) used.push_back(xy);
     if (used.size() < 2)
-      throw NumericalError(fmt::format("{:.0f} km/h: fewer than 2 runs of the amplitude sweep converged",
-                                       units::MsToKmh(row.speed_ms)));
+      throw NumericalError(fmt::format("{:.0f} km/h: fewer than 2 runs of the amplitude sweep can be used: {} (the "
+                                       "warnings name each run)",
+                                       units::MsToKmh(row.speed_ms), why_unused(amplitude_status[s])));
     double sxy = 0, sxx = 0;
     for (auto [x, y] : used) {
       sxy += x * y;

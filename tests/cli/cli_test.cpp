@@ -199,6 +199,8 @@ TEST_F(Cli, ModalSimulateThresholdsInterfaces) {
     EXPECT_TRUE(j["rows"][0].contains(key)) << key;
   for (const char* key : {"a_max_per_wavelength", "k_slope", "k_intercept"}) EXPECT_TRUE(j["regression"].contains(key)) << key;
   EXPECT_EQ(j["sweep"].size(), 3u * 17u);
+  for (const char* key : {"simulated", "converged", "status"}) EXPECT_TRUE(j["sweep"][0].contains(key)) << key;
+  EXPECT_EQ(j["sweep"][0]["status"], j["sweep"][0]["simulated"] == true ? nlohmann::json("ok") : nlohmann::json());
   ASSERT_EQ(Run("ingest sample_data/line_a_up.csv --db " + Db()).status, 0);
   r = Run("analyze --db " + Db() + " --run 1 --line-speed-kmh 350 --format json");
   ASSERT_EQ(r.status, 0) << r.err;

@@ -223,12 +223,13 @@ TEST(Thresholds, RunsThatLeaveTheModelAreNotUsed) {
     const bool outside = r.max_wheelset_lateral_m > 1.2 * vehicle.flange_clearance_m;
     ASSERT_TRUE(inside || outside) << p.wavelength_m << " m: " << r.max_wheelset_lateral_m
                                    << " m, too close to the clearance for this test";
-    EXPECT_EQ(p.converged, inside) << p.wavelength_m << " m";
+    EXPECT_EQ(p.used(), inside) << p.wavelength_m << " m";
     EXPECT_EQ(r.status, inside ? "ok" : "outside_model") << p.wavelength_m << " m: " << r.message;
-    if (!p.converged) {
+    EXPECT_EQ(p.status, r.status) << p.wavelength_m << " m";  // the sweep point says why it is not used
+    if (!p.used()) {
       EXPECT_TRUE(std::isnan(p.a_max_ms2));
     }
-    unused += !p.converged;
+    unused += !p.used();
   }
   EXPECT_EQ(unused, 1u) << "the 160 m run leaves the flange clearance, the 60 m and 80 m runs do not";
   ASSERT_EQ(t.rows.size(), 1u);
@@ -239,6 +240,17 @@ TEST(Thresholds, RunsThatLeaveTheModelAreNotUsed) {
     said |= w.find("160 m") != std::string::npos && w.find("beyond the flange clearance of 9.0 mm") != std::string::npos &&
             w.find("this run is not used") != std::string::npos;
   EXPECT_TRUE(said) << ::testing::PrintToString(t.warnings);
+  // Next to the sensitive wavelength, the warning says the run left the model (it said "did
+  // not converge").
+  // (80 m is the sensitive wavelength here, so 160 m is its neighbour.)
+  ASSERT_EQ(t.rows[0].sensitive_wavelength_m, 80.0);
+  bool next = false;
+  for (const auto& w : t.warnings) {
+    EXPECT_EQ(w.find("did not converge"), std::string::npos) << w;
+    next |= w.find("the run at 160 m, next to the sensitive wavelength, left the model's range of validity "
+                   "(outside_model) and is not used") != std::string::npos;
+  }
+  EXPECT_TRUE(next) << ::testing::PrintToString(t.warnings);
   // With 10 waves every run builds up beyond the clearance: no row can be made, and the error
   // says why (before, the runs' absurd accelerations could be taken as a_max).
   o.waves = 10;
@@ -246,8 +258,36 @@ TEST(Thresholds, RunsThatLeaveTheModelAreNotUsed) {
     ComputeThresholds(vehicle, o);
     ADD_FAILURE() << "a table from runs outside the model";
   } catch (const NumericalError& e) {
-    EXPECT_NE(std::string(e.what()).find("350 km/h: no run of the wavelength sweep converged"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("350 km/h: no run of the wavelength sweep can be used: 3 left the model's "
+                                         "range of validity (outside_model) (the warnings name each run)"),
+              std::string::npos)
         << e.what();
+    EXPECT_EQ(std::string(e.what()).find("converge"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Thresholds, RunsThatDoNotConvergeAreToldApartFromRunsOutsideTheModel) {
+  // One Newton iteration per step cannot meet the 1e-9 tolerance on the nonlinear Hertz
+  // contact: every run ends not_converged, inside the flange clearance (vertical input). The
+  // sweep points and the error must say "did not converge", not "outside the model".
+  ThresholdOptions o;
+  o.direction = Direction::kVertical;
+  o.simulation.flexible_track = false;
+  o.simulation.newmark.max_iterations = 1;
+  o.speeds_ms = {units::KmhToMs(300)};
+  o.wavelengths_m = {80, 100, 120};
+  o.amplitudes_m = {1e-3, 2e-3};
+  o.refine_evaluations = 0;
+  o.prune_fraction = 0;
+  o.waves = 4;
+  try {
+    ComputeThresholds(Crh380(), o);
+    ADD_FAILURE() << "a table from runs that did not converge";
+  } catch (const NumericalError& e) {
+    EXPECT_NE(std::string(e.what()).find("300 km/h: no run of the wavelength sweep can be used: 3 did not converge"),
+              std::string::npos)
+        << e.what();
+    EXPECT_EQ(std::string(e.what()).find("outside_model"), std::string::npos) << e.what();
   }
 }
 

@@ -61,10 +61,14 @@ struct ThresholdOptions {
 struct SweepPoint {
   double speed_ms;
   double wavelength_m;
-  double a_max_ms2;         ///< the protocol's value; NaN if not simulated or not converged
+  double a_max_ms2;         ///< the protocol's value; NaN if not simulated or the run is not used
   double steady_a_max_ms2;  ///< the frequency response's steady amplitude at the sweep amplitude
   bool simulated = true;    ///< false: pruned (far below the peak), see ThresholdOptions
-  bool converged = true;    ///< false: the run did not converge and is not used
+  /// The run's status (SimulationResult): "ok"; "outside_model" (it left the model's range of
+  /// validity, docs/model.md) or "not_converged": the run is not used. "ok" when not simulated.
+  std::string status = "ok";
+  /// Simulated and ended ok: a candidate for the sensitive wavelength.
+  bool used() const { return simulated && status == "ok"; }
 };
 
 struct ThresholdRowResult {
@@ -81,7 +85,7 @@ struct ThresholdRowResult {
   double management_amplitude_monotone_m;
   double a_max_at_rounded_ms2;      ///< k times the rounded amplitude
   /// (amplitude m, a_max); a_max NaN if not simulated (ThresholdOptions::amplitude_tolerance)
-  /// or not converged.
+  /// or the run is not used (outside the model or not converged).
   std::vector<std::pair<double, double>> amplitude_sweep;
 };
 
@@ -98,7 +102,7 @@ struct ThresholdResult {
   std::vector<ThresholdRowResult> rows;
   std::vector<SweepPoint> sweep;
   Regression regression{};
-  std::vector<std::string> warnings;  ///< e.g. non-converged runs, argmax at the grid edge
+  std::vector<std::string> warnings;  ///< e.g. runs not used (and why), argmax at the grid edge
 };
 
 /// Throws ConfigError on invalid options, NumericalError if a run cannot be used.
