@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "trackwave/core/error.hpp"
+#include "trackwave/core/trace.hpp"
 
 namespace trackwave::app {
 
@@ -85,12 +86,14 @@ AlignResult AlignRun(store::Database& db, long long run_id, std::optional<long l
                                  run_id, run_id));
   const TrackRecord ref_record = LoadAlignedRecord(db, *reference);
   const TrackRecord run_record = db.LoadRecord(run_id);
+  trace::Mark("align: records loaded");
   AlignResult out;
   try {
     out.alignment = compare::AlignRuns(run_record, ref_record, options);
   } catch (const InputError& e) {
     throw InputError(fmt::format("run {} against run {}: {}", run_id, *reference, e.what()));
   }
+  trace::Mark("align: aligned");
   auto& s = out.stored;
   s.run_id = run_id;
   s.reference_run_id = *reference;

@@ -5,10 +5,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <complex>
 #include <limits>
 
 #include "trackwave/core/error.hpp"
+#include "trackwave/core/trace.hpp"
 #include "trackwave/dsp/bandpass.hpp"
 #include "trackwave/dsp/fft.hpp"
 
@@ -76,20 +78,46 @@ Ncc Correlate(const Grid& r, const Grid& q, long long base, std::size_t i0, std:
   for (std::size_t c = 0; c < r.channels.size(); ++c) {
     const double* a = r.channels[c].data();
     const double* b = q.channels[c].data() + shift;
-    double num = 0, er = 0, eq = 0;
-    std::size_t cnt = 0;
-    for (long long i = lo; i < hi; ++i) {
+    // Four doubles at a time (GCC/Clang vector extensions), two sets of partial sums for
+    // instruction-level parallelism: a masked (NaN) sample on either side contributes nothing.
+    // The sums are those of one running sum over the valid pairs, added in another order.
+    using V = double __attribute__((vector_size(32)));
+    V num[2] = {}, er[2] = {}, eq[2] = {}, cnt[2] = {};
+    const V zero = {}, one = {1, 1, 1, 1};
+    long long i = lo;
+    for (; i + 8 <= hi; i += 8) {
+      for (int k = 0; k < 2; ++k) {
+        V x, y;
+        std::memcpy(&x, a + i + 4 * k, sizeof x);
+        std::memcpy(&y, b + i + 4 * k, sizeof y);
+        const auto both = (x == x) & (y == y);  // false where either is NaN
+        const V x0 = both ? x : zero, y0 = both ? y : zero;
+        num[k] += x0 * y0;
+        er[k] += x0 * x0;
+        eq[k] += y0 * y0;
+        cnt[k] += both ? one : zero;
+      }
+    }
+    double n = 0, e1 = 0, e2 = 0, m = 0;
+    for (int k = 0; k < 2; ++k)
+      for (int j = 0; j < 4; ++j) {
+        n += num[k][j];
+        e1 += er[k][j];
+        e2 += eq[k][j];
+        m += cnt[k][j];
+      }
+    for (; i < hi; ++i) {
       const double x = a[i], y = b[i];
       if (std::isnan(x) || std::isnan(y)) continue;
-      num += x * y;
-      er += x * x;
-      eq += y * y;
-      ++cnt;
+      n += x * y;
+      e1 += x * x;
+      e2 += y * y;
+      m += 1;
     }
-    out.num += num;
-    out.er += er;
-    out.eq += eq;
-    out.count = std::max(out.count, static_cast<double>(cnt));
+    out.num += n;
+    out.er += e1;
+    out.eq += e2;
+    out.count = std::max(out.count, m);
   }
   return out;
 }
@@ -254,6 +282,7 @@ Alignment AlignRuns(const TrackRecord& run, const TrackRecord& reference, const 
                                  "threshold {:.2f}: not the same track, or too different to trust",
                                  anchor_corr, o.block_m, out.anchor_offset_m, o.min_correlation));
 
+  trace::Mark("align: anchored");
   // 2. Windows, tracked outward from the anchor block: each searches around its neighbour.
   const Grid rw = MakeGrid(run, out.channels, o.grid_m, o.window_band_min_m, o.window_band_max_m);
   const Grid qw = MakeGrid(reference, out.channels, o.grid_m, o.window_band_min_m, o.window_band_max_m);
@@ -264,6 +293,7 @@ Alignment AlignRuns(const TrackRecord& run, const TrackRecord& reference, const 
   for (double c = r0 + 0.5 * o.window_m; c <= r1 - 0.5 * o.window_m + 1e-9; c += o.step_m) centres.push_back(c);
   if (centres.empty()) centres.push_back(0.5 * (r0 + r1));
   if (centres.back() < r1 - 0.5 * o.window_m - 0.25 * o.step_m) centres.push_back(r1 - 0.5 * o.window_m);
+  trace::Mark("align: window grids");
   const std::size_t start = static_cast<std::size_t>(
       std::min_element(centres.begin(), centres.end(),
                        [&](double a, double b) { return std::abs(a - anchor_centre) < std::abs(b - anchor_centre); }) -
@@ -361,6 +391,20 @@ TrackRecord ApplyCorrection(const TrackRecord& record, const ChainageCorrection&
     const double end = correction.Apply(seg.end_chainage_m());
     const std::size_t n = seg.size() < 2 ? seg.size()
                                          : static_cast<std::size_t>(std::floor((end - s.start_chainage_m) / s.spacing_m + 1e-9)) + 1;
+    // Where each output sample comes from in the recorded record, once for all channels.
+    std::vector<std::size_t> from(n);
+    std::vector<double> frac(n);
+    if (seg.size() >= 2) {
+      const double last = static_cast<double>(seg.size() - 1);
+      for (std::size_t i = 0; i < n; ++i) {
+        const double x = correction.Invert(s.ChainageAt(i));
+        const double t = std::clamp((x - seg.start_chainage_m) / seg.spacing_m, 0.0, last);
+        auto j = static_cast<std::size_t>(std::floor(t));
+        if (j >= seg.size() - 1) j = seg.size() - 2;
+        from[i] = j;
+        frac[i] = t - static_cast<double>(j);
+      }
+    }
     for (const auto& [c, v] : seg.channels) {
       std::vector<double> y(n, kNaN);
       for (std::size_t i = 0; i < n; ++i) {
@@ -368,11 +412,8 @@ TrackRecord ApplyCorrection(const TrackRecord& record, const ChainageCorrection&
           y[i] = v[i];
           continue;
         }
-        const double x = correction.Invert(s.ChainageAt(i));
-        const double t = std::clamp((x - seg.start_chainage_m) / seg.spacing_m, 0.0, static_cast<double>(v.size() - 1));
-        auto j = static_cast<std::size_t>(std::floor(t));
-        if (j >= v.size() - 1) j = v.size() - 2;
-        const double f = t - static_cast<double>(j);
+        const std::size_t j = from[i];
+        const double f = frac[i];
         y[i] = f == 0.0 ? v[j] : f == 1.0 ? v[j + 1] : v[j] * (1 - f) + v[j + 1] * f;
       }
       s.channels[c] = std::move(y);
