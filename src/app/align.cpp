@@ -62,7 +62,7 @@ std::optional<long long> DefaultReference(const store::Database& db, long long r
 }
 
 AlignResult AlignRun(store::Database& db, long long run_id, std::optional<long long> reference,
-                     const compare::AlignmentOptions& options) {
+                     const compare::AlignmentOptions& options, const TrackRecord* run_record) {
   const auto run = RequireRun(db, run_id);
   if (!reference) {
     reference = DefaultReference(db, run_id);
@@ -85,11 +85,12 @@ AlignResult AlignRun(store::Database& db, long long run_id, std::optional<long l
     throw InputError(fmt::format("run {} is aligned to run {}: aligning run {} to it would go in a circle", *reference,
                                  run_id, run_id));
   const TrackRecord ref_record = LoadAlignedRecord(db, *reference);
-  const TrackRecord run_record = db.LoadRecord(run_id);
+  std::optional<TrackRecord> loaded;
+  if (!run_record) run_record = &loaded.emplace(db.LoadRecord(run_id));
   trace::Mark("align: records loaded");
   AlignResult out;
   try {
-    out.alignment = compare::AlignRuns(run_record, ref_record, options);
+    out.alignment = compare::AlignRuns(*run_record, ref_record, options);
   } catch (const InputError& e) {
     throw InputError(fmt::format("run {} against run {}: {}", run_id, *reference, e.what()));
   }

@@ -47,9 +47,21 @@ struct Computed {
   std::optional<scoring::AnalysisResult> analysis;
   std::optional<response::ResponseAnalysis> response;
   std::vector<store::StoredPsd> psds;
+  /// The analysis was left to the writer: the run will be aligned (its line and track have
+  /// a stored run), and the analysis is then made on aligned chainage.
+  bool analysis_deferred = false;
   std::string error;             ///< a bad file: quarantine with this message
   std::exception_ptr fatal;      ///< anything else: stops the batch
 };
+
+// A run's line and track, as the store keeps them (empty when the run has no line name: it has
+// no reference to align to).
+std::string TrackKey(const std::map<std::string, std::string>& metadata) {
+  const auto line = metadata.find("line");
+  if (line == metadata.end() || line->second.empty()) return {};
+  const auto track = metadata.find("track");
+  return line->second + '\n' + (track == metadata.end() ? std::string() : track->second);
+}
 
 bool IsFileError(const std::exception& e) {
   return dynamic_cast<const InputError*>(&e) || dynamic_cast<const ConfigError*>(&e) ||
@@ -95,24 +107,25 @@ void WriteReason(const fs::path& quarantine, const fs::path& file, const std::st
   if (ec) throw StorageError(fmt::format("{}: cannot write: {}", out.string(), ec.message()));
 }
 
-// Aligns a newly stored run to its reference run, if it has one. A run without a line name or
+// Aligns a newly stored run (`record`, as stored) to its reference run, if it has one, and
+// returns the correction stored. A run without a line name or
 // without an earlier run has none; an alignment that fails (no correlation found) is a note,
 // not a reason to refuse the file: the run stays on its recorded chainage.
-bool AlignToReference(store::Database& db, long long run_id, std::vector<std::string>* notes) {
+std::optional<compare::ChainageCorrection> AlignToReference(store::Database& db, long long run_id,
+                                                            const TrackRecord& record, std::vector<std::string>* notes) {
   std::optional<long long> reference;
   try {
     reference = DefaultReference(db, run_id);
   } catch (const InputError&) {
-    return false;  // no line name: nothing to align to
+    return std::nullopt;  // no line name: nothing to align to
   }
-  if (!reference) return false;
+  if (!reference) return std::nullopt;
   try {
-    AlignRun(db, run_id, reference);
-    return true;
+    return AlignRun(db, run_id, reference, {}, &record).alignment.correction;
   } catch (const std::exception& e) {
     if (!IsFileError(e)) throw;
     notes->push_back(fmt::format("not aligned to run {}: {}", *reference, e.what()));
-    return false;
+    return std::nullopt;
   }
 }
 
@@ -210,13 +223,17 @@ class Pipeline {
   }
 
   const std::vector<std::string>& files() const { return files_; }
+  std::size_t cores() const { return cores_; }
 
   // What the workers need after reading: given once, before the writer takes any file.
-  void Begin(const BatchOptions& options, std::unordered_set<std::string> known) {
+  // `tracks_with_runs`: TrackKey of every stored run with a line name.
+  void Begin(const BatchOptions& options, std::unordered_set<std::string> known,
+             std::unordered_set<std::string> tracks_with_runs) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       options_ = &options;
       known_ = std::move(known);
+      tracks_with_runs_ = std::move(tracks_with_runs);
       if (options.analysis) {
         plan_ = *options.analysis;
         plan_->options.threads = static_cast<int>(cores_);
@@ -391,10 +408,14 @@ class Pipeline {
         compute_psds();
       });
     }
+    // A run whose line and track have a stored run is aligned to it by the writer and then
+    // analysed on aligned chainage: an analysis here would be thrown away.
+    c.analysis_deferred = plan_ && tracks_with_runs_.count(TrackKey(run->record.metadata));
     RunAtRank(index, [&] {
       Guard(c, [&] {
-        if (plan_) c.analysis = AnalyseRecord(run->record, *plan_);
-        if (plan_ && options_->response) c.response = ScoreRunResponse(run->record, *options_->response);
+        if (plan_ && !c.analysis_deferred) c.analysis = AnalyseRecord(run->record, *plan_);
+        if (plan_ && !c.analysis_deferred && options_->response)
+          c.response = ScoreRunResponse(run->record, *options_->response);
       });
     });
     trace::Mark("analysis done");
@@ -414,6 +435,7 @@ class Pipeline {
       slot.c.analysis = std::move(c.analysis);
       slot.c.response = std::move(c.response);
       slot.c.psds = std::move(c.psds);
+      slot.c.analysis_deferred = c.analysis_deferred;
       slot.c.error = c.error;
       slot.c.fatal = c.fatal;
       if (!slot.prepared) {  // serial: the first the writer hears of this file
@@ -434,6 +456,7 @@ class Pipeline {
   const BatchOptions* options_ = nullptr;
   std::optional<AnalysisPlan> plan_;
   std::unordered_set<std::string> known_;
+  std::unordered_set<std::string> tracks_with_runs_;
   bool begun_ = false;
   std::condition_variable begin_;
   std::size_t jobs_ = 1, cores_ = 1;  // files in flight; cores each step of a file may use
@@ -517,7 +540,10 @@ BatchSummary ProcessInbox(store::Database& db, const BatchOptions& options, Inbo
   Pipeline& pipeline = *prefetch.pipeline_;
   const auto& files = pipeline.files();
   const auto hashes = db.RunHashes();
-  pipeline.Begin(options, std::unordered_set<std::string>(hashes.begin(), hashes.end()));
+  std::unordered_set<std::string> tracks_with_runs;
+  for (const auto& r : db.ListRuns())
+    if (!r.line.empty()) tracks_with_runs.insert(r.line + '\n' + r.track);
+  pipeline.Begin(options, std::unordered_set<std::string>(hashes.begin(), hashes.end()), std::move(tracks_with_runs));
   std::optional<Checkpointer> checkpointer;
   if (files.size() > 1) {
     db.DisableAutoCheckpoint();
@@ -537,10 +563,15 @@ BatchSummary ProcessInbox(store::Database& db, const BatchOptions& options, Inbo
         // The run is stored while the worker still analyses it.
         auto stored = c.known ? IngestOutcome{db.FindRunByHash(c.sha256).value_or(0), true, std::nullopt}
                               : StorePreparedRun(db, *c.run);
-        c.run.reset();
         trace::Mark("run stored");
         out.run_id = stored.run_id;
-        const bool aligned = !stored.duplicate && AlignToReference(db, stored.run_id, &out.notes);
+        const auto correction =
+            stored.duplicate ? std::nullopt : AlignToReference(db, stored.run_id, c.run->record, &out.notes);
+        const bool aligned = correction.has_value();
+        // What the writer analyses: the record on aligned chainage, made from the one in memory
+        // (the same as reading it back).
+        std::optional<TrackRecord> to_analyse;
+        if (aligned && options.analysis) to_analyse = compare::ApplyCorrection(c.run->record, *correction);
         Computed rest = pipeline.Take(k);
         trace::Mark("results taken");
         taken = true;
@@ -549,16 +580,22 @@ BatchSummary ProcessInbox(store::Database& db, const BatchOptions& options, Inbo
         c.analysis = std::move(rest.analysis);
         c.response = std::move(rest.response);
         c.psds = std::move(rest.psds);
+        // Deferred for an alignment that did not come (the run is the earliest of its track,
+        // or the correlation was too weak): analysed here on recorded chainage.
+        if (rest.analysis_deferred && !to_analyse && !stored.duplicate && options.analysis) to_analyse = c.run->record;
+        c.run.reset();
         if (stored.duplicate) {
           out.status = BatchStatus::kDuplicate;
         } else {
           out.status = BatchStatus::kIngested;
-          // Aligned against the run's reference (the earliest run of its line and track):
-          // the analysis is redone on aligned chainage, like `analyze` does it.
-          if (aligned && options.analysis) {
-            const TrackRecord rec = LoadAlignedRecord(db, stored.run_id);
-            c.analysis = AnalyseRecord(rec, *options.analysis);
-            if (options.response) c.response = ScoreRunResponse(rec, *options.response);
+          // Aligned against the run's reference (the earliest run of its line and track): the
+          // analysis is made on aligned chainage, like `analyze` does it, on the batch's cores.
+          if (to_analyse) {
+            AnalysisPlan plan = *options.analysis;
+            plan.options.threads = static_cast<int>(pipeline.cores());
+            c.analysis = AnalyseRecord(*to_analyse, plan);
+            if (options.response) c.response = ScoreRunResponse(*to_analyse, *options.response);
+            to_analyse.reset();
           }
           if (c.analysis) {
             const long long analysis_id = StoreRunAnalysis(db, stored.run_id, *c.analysis, *options.analysis, aligned);

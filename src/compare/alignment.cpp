@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <complex>
+#include <future>
 #include <limits>
 
 #include "trackwave/core/error.hpp"
@@ -226,8 +227,13 @@ double ChainageCorrection::OffsetAt(double x) const {
 
 double ChainageCorrection::Invert(double y) const {
   // x = y - offset(x): a contraction, since |d offset / dx| is far below 1 for any odometer.
+  // At most 8 steps; one that changes nothing is the fixed point, and so are all after it.
   double x = y - OffsetAt(y);
-  for (int k = 0; k < 8; ++k) x = y - OffsetAt(x);
+  for (int k = 0; k < 8; ++k) {
+    const double next = y - OffsetAt(x);
+    if (next == x) break;
+    x = next;
+  }
   return x;
 }
 
@@ -253,9 +259,20 @@ Alignment AlignRuns(const TrackRecord& run, const TrackRecord& reference, const 
                                  "{:.1f}-{:.1f} m (searching offsets up to {:g} m; a window needs {:g} m)",
                                  r0, r1, q0, q1, o.max_offset_m, o.window_m));
 
-  // 1. Anchor: each block of the run against the reference, by FFT; the best block wins.
+  // The four grids (run and reference, anchor and window bands) are independent: they are
+  // filtered at once, three on threads of their own.
+  auto grid = [&](const TrackRecord& rec, double h, double band_min, double band_max) {
+    return std::async(std::launch::async, [&rec, &out, h, band_min, band_max] {
+      return MakeGrid(rec, out.channels, h, band_min, band_max);
+    });
+  };
+  auto run_window = grid(run, o.grid_m, o.window_band_min_m, o.window_band_max_m);
+  auto reference_window = grid(reference, o.grid_m, o.window_band_min_m, o.window_band_max_m);
+  auto reference_anchor = grid(reference, o.anchor_grid_m, o.anchor_band_min_m, o.anchor_band_max_m);
   const Grid ra = MakeGrid(run, out.channels, o.anchor_grid_m, o.anchor_band_min_m, o.anchor_band_max_m);
-  const Grid qa = MakeGrid(reference, out.channels, o.anchor_grid_m, o.anchor_band_min_m, o.anchor_band_max_m);
+  const Grid qa = reference_anchor.get();
+
+  // 1. Anchor: each block of the run against the reference, by FFT; the best block wins.
   const long long base_a = ra.origin - qa.origin;
   const auto block_n = static_cast<std::size_t>(std::llround(o.block_m / o.anchor_grid_m));
   const auto max_lag_a = static_cast<long long>(std::ceil(o.max_offset_m / o.anchor_grid_m));
@@ -284,8 +301,8 @@ Alignment AlignRuns(const TrackRecord& run, const TrackRecord& reference, const 
 
   trace::Mark("align: anchored");
   // 2. Windows, tracked outward from the anchor block: each searches around its neighbour.
-  const Grid rw = MakeGrid(run, out.channels, o.grid_m, o.window_band_min_m, o.window_band_max_m);
-  const Grid qw = MakeGrid(reference, out.channels, o.grid_m, o.window_band_min_m, o.window_band_max_m);
+  const Grid rw = run_window.get();
+  const Grid qw = reference_window.get();
   const long long base = rw.origin - qw.origin;
   const auto half_n = static_cast<long long>(std::llround(0.5 * o.window_m / o.grid_m));
   const auto search_n = static_cast<long long>(std::ceil(o.search_m / o.grid_m));
@@ -299,7 +316,11 @@ Alignment AlignRuns(const TrackRecord& run, const TrackRecord& reference, const 
                        [&](double a, double b) { return std::abs(a - anchor_centre) < std::abs(b - anchor_centre); }) -
       centres.begin());
   std::vector<ControlPoint> found(centres.size(), ControlPoint{kNaN, kNaN, 0});
-  auto window = [&](std::size_t k, double predicted_m) -> bool {
+  // Tried and rejected windows, per direction of tracking (the two run on their own threads).
+  struct Counts {
+    int tried = 0, rejected = 0;
+  };
+  auto window = [&](std::size_t k, double predicted_m, Counts& counts) -> bool {
     const long long mid = std::llround(centres[k] / o.grid_m) - rw.origin;
     const long long i0 = std::max<long long>(0, mid - half_n), i1 = std::min<long long>(static_cast<long long>(rw.size()), mid + half_n);
     const long long p = std::llround(predicted_m / o.grid_m);
@@ -315,10 +336,10 @@ Alignment AlignRuns(const TrackRecord& run, const TrackRecord& reference, const 
         best_j = j;
       }
     }
-    ++out.windows_tried;
+    ++counts.tried;
     // A peak on the edge of the search is not a peak: the true one lies outside.
     if (best_j <= 0 || best_j >= 2 * search_n || best < o.min_correlation) {
-      ++out.windows_rejected;
+      ++counts.rejected;
       return false;
     }
     // Parabolic interpolation of the peak between its neighbours.
@@ -328,12 +349,19 @@ Alignment AlignRuns(const TrackRecord& run, const TrackRecord& reference, const 
     found[k] = {centres[k], (static_cast<double>(p - search_n + best_j) + frac) * o.grid_m, best};
     return true;
   };
-  for (int dir : {+1, -1}) {
+  // Outward from the anchor in both directions: the two chains touch disjoint windows.
+  auto track = [&](int dir, Counts& counts) {
     double predicted = out.anchor_offset_m;
     for (long long k = static_cast<long long>(start) + (dir > 0 ? 0 : -1); k >= 0 && k < static_cast<long long>(centres.size()); k += dir) {
-      if (window(static_cast<std::size_t>(k), predicted)) predicted = found[static_cast<std::size_t>(k)].offset_m;
+      if (window(static_cast<std::size_t>(k), predicted, counts)) predicted = found[static_cast<std::size_t>(k)].offset_m;
     }
-  }
+  };
+  Counts up, down;
+  auto backward = std::async(std::launch::async, [&] { track(-1, down); });
+  track(+1, up);
+  backward.get();
+  out.windows_tried += up.tried + down.tried;
+  out.windows_rejected += up.rejected + down.rejected;
   std::vector<ControlPoint> pts;
   for (const auto& p : found)
     if (!std::isnan(p.offset_m)) pts.push_back(p);

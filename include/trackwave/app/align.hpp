@@ -23,9 +23,10 @@ struct AlignResult {
 /// replacing an earlier one. A reference that is itself aligned is taken on its aligned
 /// chainage, so every correction maps onto the chainage of the root run. Throws InputError
 /// when the runs cannot be aligned (no overlap, correlation below the threshold: the message
-/// says which) and nothing is stored then.
+/// says which) and nothing is stored then. `run_record`, when given, is the run's record as
+/// stored (the batch has it in memory: it is not read back).
 AlignResult AlignRun(store::Database& db, long long run_id, std::optional<long long> reference,
-                     const compare::AlignmentOptions& options = {});
+                     const compare::AlignmentOptions& options = {}, const TrackRecord* run_record = nullptr);
 
 /// The stored record of a run, on aligned chainage when an alignment is stored (`aligned`
 /// says which).
