@@ -40,7 +40,7 @@ add_test(NAME psd_matches_scipy_welch
 trackwave_test(vtsdm_test SOURCES vtsdm/newmark_test.cpp vtsdm/vehicle_test.cpp vtsdm/track_test.cpp vtsdm/creep_test.cpp vtsdm/thresholds_test.cpp vtsdm/modal_labels_test.cpp vtsdm/ballasted_track_test.cpp vtsdm/sway_test.cpp vtsdm/sine_entry_test.cpp LIBS trackwave::params)
 trackwave_test(params_test SOURCES params/parameter_files_test.cpp LIBS trackwave::params)
 
-trackwave_test(response_test SOURCES response/engines_test.cpp response/frf_engine_test.cpp response/flexible_unloading_test.cpp LIBS trackwave::response trackwave::params trackwave::io)
+trackwave_test(response_test SOURCES response/engines_test.cpp response/frf_engine_test.cpp response/flexible_unloading_test.cpp response/wheel_lift_test.cpp LIBS trackwave::response trackwave::params trackwave::io)
 target_include_directories(response_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/vtsdm)
 # Measured input, comfort and section scoring (issue 7 sections 1 and 3).
 trackwave_test(response_scoring_test SOURCES response/simulate_input_test.cpp response/comfort_test.cpp response/scoring_test.cpp LIBS trackwave::response trackwave::params trackwave::io)

@@ -93,6 +93,23 @@ nlohmann::json ResponseMaximaJson(const response::ResponseAnalysis& r) {
     if (q == 1) j["chainage_m"] = s->max_acc_y_chainage_m[0];
     out[names[q]] = j;
   }
+  // Wheel lift: the section with the longest (value 0 and no section when no wheel lifted).
+  const response::SectionResponse* lift = nullptr;
+  bool any = false;
+  for (const auto& s : r.sections) {
+    if (s.status != "scored") continue;
+    any = true;
+    if (s.wheel_lift_s > 0 && (!lift || s.wheel_lift_s > lift->wheel_lift_s)) lift = &s;
+  }
+  if (!any)
+    out["wheel_lift_s"] = nullptr;
+  else if (!lift)
+    out["wheel_lift_s"] = {{"value", 0.0}};
+  else
+    out["wheel_lift_s"] = {{"value", lift->wheel_lift_s},
+                           {"section_m", {lift->section_start_m, lift->section_end_m}},
+                           {"window_m", {lift->window_start_m, lift->window_end_m}},
+                           {"engine", lift->engine}};
   return out;
 }
 }  // namespace
@@ -195,11 +212,16 @@ int RunAnalyze(const std::vector<std::string>& args, Context& ctx) {
       for (const auto& f : r.findings) fj.push_back(FindingJson(f));
       for (const auto& w : r.warnings) warnings.push_back("response: " + w);
       std::map<std::string, int> by_status;
-      for (const auto& s : r.sections) ++by_status[s.status];
+      int lifted = 0;
+      for (const auto& s : r.sections) {
+        ++by_status[s.status];
+        lifted += s.status == "scored" && s.wheel_lift_s > 0;
+      }
       const nlohmann::json maxima = ResponseMaximaJson(r);
       rj = {{"engine", r.engine}, {"vehicle", r.vehicle}, {"track", r.track},
             {"band_m", {r.band.min_wavelength_m, r.band.max_wavelength_m}}, {"travel", ToString(r.travel)},
             {"lead_in_m", r.lead_in_m}, {"settle_m", r.settle_m}, {"sections_by_status", by_status},
+            {"sections_with_wheel_lift", lifted},
             {"max_acc_z_ms2", maxima["max_acc_z_ms2"].is_null() ? nlohmann::json(0.0) : maxima["max_acc_z_ms2"]["value"]},
             {"maxima", maxima},
             {"maxima_window",

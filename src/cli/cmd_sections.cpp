@@ -82,6 +82,8 @@ int RunSections(const std::vector<std::string>& args, Context& ctx) {
                           {"wd_rms_y_ms2", v(s.wd_rms_y_ms2)},
                           {"max_unloading_ratio", v(s.max_unloading_ratio)},
                           {"max_q_over_p", v(s.max_q_over_p)},
+                          {"min_wheel_load_kn", v(s.min_wheel_load_n * 1e-3)},
+                          {"wheel_lift_s", v(s.wheel_lift_s)},
                           {"bridged_samples", s.bridged_samples},
                           {"ratio_z", v(s.ratio_z)},
                           {"ratio_y", v(s.ratio_y)},

@@ -177,6 +177,8 @@ nlohmann::json MeasuredJson(const response::MeasuredSimulation& m, const std::ve
                             const std::string& status, const std::string& message) {
   nlohmann::json segs = nlohmann::json::array();
   const response::SegmentRun* worst[6] = {nullptr, nullptr, nullptr, nullptr, nullptr, nullptr};
+  double wheel_lift_s = 0;  // over the segments that ended ok
+  bool any_ok = false;
   auto larger = [](const response::SegmentRun*& w, const response::SegmentRun& s, double (*f)(const response::SegmentRun&)) {
     if (!w || f(s) > f(*w)) w = &s;
   };
@@ -206,9 +208,14 @@ nlohmann::json MeasuredJson(const response::MeasuredSimulation& m, const std::ve
                      {"max_unloading_ratio", PeakJson(s.unloading_ratio, ok)},
                      {"max_q_over_p", PeakJson(s.q_over_p, ok)},
                      {"min_wheel_load_kn", PeakJson(s.min_wheel_load_n, ok, 1e-3)},
-                     {"max_rail_deflection_mm", PeakJson(s.rail_deflection_m, ok, 1e3)}};
+                     {"max_rail_deflection_mm", PeakJson(s.rail_deflection_m, ok, 1e3)},
+                     {"wheel_lift_s", ok ? nlohmann::json(s.wheel_lift_s) : nlohmann::json()},
+                     {"wheel_lift_first_m", ok && s.wheel_lift_s > 0 ? nlohmann::json(s.wheel_lift_first_m)
+                                                                     : nlohmann::json()}};
     segs.push_back(j);
     if (!ok) continue;  // the run-wide maxima are over the segments that converged
+    wheel_lift_s += s.wheel_lift_s;
+    any_ok = true;
     larger(worst[0], s, [](const response::SegmentRun& x) { return x.acc_z[0].value; });
     larger(worst[1], s, [](const response::SegmentRun& x) { return x.acc_y[0].value; });
     larger(worst[2], s, [](const response::SegmentRun& x) { return x.unloading_ratio.value; });
@@ -249,6 +256,7 @@ nlohmann::json MeasuredJson(const response::MeasuredSimulation& m, const std::ve
           {"max_q_over_p", value(qp)},
           {"min_wheel_load_kn", value(wl)},
           {"max_rail_deflection_mm", value(rd)},
+          {"wheel_lift_s", any_ok ? nlohmann::json(wheel_lift_s) : nlohmann::json()},
           {"maxima", maxima},
           {"maxima_window", "each segment's samples from the end of its lead-in and settling length to the start "
                             "of its lead-out (position of the carbody centre); the lead-in, settling length and "
@@ -438,9 +446,12 @@ int RunSimulate(const std::vector<std::string>& args, Context& ctx) {
           if (m.has_lateral)
             ctx.out << fmt::format(", lateral {:.4f} at {:.1f} m", s.acc_y[0].value, s.acc_y[0].chainage_m);
           ctx.out << fmt::format("; max unloading ratio {:.3f}; max Q/P {:.3f}; min wheel load {:.1f} kN; max rail "
-                                 "deflection {:.3f} mm; {}\n",
+                                 "deflection {:.3f} mm",
                                  s.unloading_ratio.value, s.q_over_p.value, s.min_wheel_load_n.value * 1e-3,
-                                 MToMm(s.rail_deflection_m.value), s.status);
+                                 MToMm(s.rail_deflection_m.value));
+          if (s.wheel_lift_s > 0)
+            ctx.out << fmt::format("; wheel lift {:.1f} ms from {:.1f} m", 1e3 * s.wheel_lift_s, s.wheel_lift_first_m);
+          ctx.out << "; " << s.status << "\n";
         }
         if (!s.message.empty()) ctx.out << "    " << s.message << "\n";
       }
@@ -506,6 +517,9 @@ int RunSimulate(const std::vector<std::string>& args, Context& ctx) {
                    {"min_wheel_load_kn", num(r.min_wheel_load_n * 1e-3)},
                    {"max_rail_deflection_mm", num(MToMm(r.max_rail_deflection_m))},
                    {"max_wheelset_lateral_mm", MToMm(r.max_wheelset_lateral_m)},
+                   {"wheel_lift_s", num(r.wheel_lift_s)},
+                   {"wheel_lift_first_lead_m",
+                    ok && r.wheel_lift_s > 0 ? nlohmann::json(r.wheel_lift_first_lead_m) : nlohmann::json()},
                    {"maxima_window",
                     {{"max_carbody_acc_ms2",
                       {{"lead_wheelset_m", {r.max_carbody_acc_window_start_m, r.max_carbody_acc_window_end_m}},
@@ -524,10 +538,14 @@ int RunSimulate(const std::vector<std::string>& args, Context& ctx) {
     if (ok)
       ctx.out << fmt::format("{} at {:g} km/h on {} track: status {}; max carbody acceleration {:.4f} m/s^2 (lead "
                              "wheelset {:.1f}-{:.1f} m); max unloading ratio {:.3f}; min wheel load {:.1f} kN; max rail "
-                             "deflection {:.3f} mm (whole run); {} steps\n",
+                             "deflection {:.3f} mm (whole run){}; {} steps\n",
                              vehicle.params.name, speed_kmh, track_label, r.status, r.max_carbody_acc_ms2,
                              r.max_carbody_acc_window_start_m, r.max_carbody_acc_window_end_m, r.max_unloading_ratio,
-                             r.min_wheel_load_n * 1e-3, MToMm(r.max_rail_deflection_m), r.steps);
+                             r.min_wheel_load_n * 1e-3, MToMm(r.max_rail_deflection_m),
+                             r.wheel_lift_s > 0 ? fmt::format("; wheel lift {:.1f} ms from lead wheelset {:.1f} m",
+                                                              1e3 * r.wheel_lift_s, r.wheel_lift_first_lead_m)
+                                                : std::string(),
+                             r.steps);
     else
       ctx.out << fmt::format("{} at {:g} km/h on {} track: status {}; maxima -; {} steps\n", vehicle.params.name,
                              speed_kmh, track_label, r.status, r.steps);

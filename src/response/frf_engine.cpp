@@ -206,6 +206,7 @@ vtsdm::ResponseSeries Apply(const vtsdm::LinearisedVehicle& vehicle, const vtsdm
   out.q_over_p.resize(n);
   out.min_wheel_load_n.resize(n);
   out.rail_deflection_m.assign(n, 0.0);
+  out.wheel_lift_s.assign(n, 0.0);
 
   // Overlap-add of smooth pieces. Piece j is the input times a window that rises over
   // [c_j - fade, c_j + fade] and falls over [c_{j+1} - fade, c_{j+1} + fade] (c_j = j step;
@@ -256,9 +257,10 @@ vtsdm::ResponseSeries Apply(const vtsdm::LinearisedVehicle& vehicle, const vtsdm
       for (std::size_t i = 0; i < count; ++i) {
         const double p = p0 + dp[i];
         pmin[i] = std::min(pmin[i], p);
-        qp[i] = std::max(qp[i], p > 0 ? std::abs(q[i]) / p : std::numeric_limits<double>::infinity());
+        if (p > 0) qp[i] = std::max(qp[i], std::abs(q[i]) / p);  // a lifted wheel: wheel lift, below
       }
     }
+    for (std::size_t i = 0; i < count; ++i) out.wheel_lift_s[k0 + i] = pmin[i] > 0 ? 0.0 : h / v;
     for (std::size_t i = 0; i < count; ++i) out.unloading_ratio[k0 + i] = (p0 - pmin[i]) / p0;
   };
   for (long long c = 0; c < ll(n); c += ll(step)) {

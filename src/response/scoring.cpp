@@ -199,7 +199,9 @@ ResponseAnalysis ScoreResponse(const TrackRecord& record, const ResponseOptions&
     sr.max_q_over_p = 0;
     sr.min_wheel_load_n = std::numeric_limits<double>::infinity();
     sr.max_rail_deflection_m = 0;
+    sr.wheel_lift_s = 0;
     for (std::size_t k = k0; k < k1; ++k) {
+      sr.wheel_lift_s += r.wheel_lift_s[k];
       sr.max_unloading_ratio = std::max(sr.max_unloading_ratio, r.unloading_ratio[k]);
       sr.max_q_over_p = std::max(sr.max_q_over_p, r.q_over_p[k]);
       sr.min_wheel_load_n = std::min(sr.min_wheel_load_n, r.min_wheel_load_n[k]);
@@ -393,6 +395,7 @@ ResponseAnalysis ScoreResponse(const TrackRecord& record, const ResponseOptions&
       full.q_over_p = place(t.q_over_p);
       full.min_wheel_load_n = place(t.min_wheel_load_n);
       full.rail_deflection_m = place(t.rail_deflection_m);
+      full.wheel_lift_s = place(t.wheel_lift_s);
       fill_section(sr, ps, full, best->k0, best->k1);
     }
     if (sr.severity > 0) {
@@ -410,6 +413,22 @@ ResponseAnalysis ScoreResponse(const TrackRecord& record, const ResponseOptions&
                        units::MsToKmh(sr.speed_ms), sr.engine, band)});
     }
     out.sections.push_back(sr);
+  }
+  {
+    // Wheel lift is reported, not hidden in a Q/P of P = 0 (docs/model.md "Wheel lift").
+    long long lifted = 0;
+    const SectionResponse* longest = nullptr;
+    for (const auto& s : out.sections)
+      if (s.status == "scored" && s.wheel_lift_s > 0) {
+        ++lifted;
+        if (!longest || s.wheel_lift_s > longest->wheel_lift_s) longest = &s;
+      }
+    if (longest)
+      out.warnings.push_back(fmt::format(
+          "wheel lift (a wheel load of 0) in {} scored section{}: longest {:.1f} ms at {:.0f}-{:.0f} m ({} engine); Q/P "
+          "there is over the wheels in contact (docs/model.md \"Wheel lift\")",
+          lifted, lifted == 1 ? "" : "s", 1e3 * longest->wheel_lift_s, longest->section_start_m, longest->section_end_m,
+          longest->engine));
   }
   if (out.outside_model_sections > 0)
     out.warnings.push_back(fmt::format(

@@ -88,6 +88,11 @@ MeasuredSimulation SimulateRecord(const vtsdm::VehicleParameters& vehicle, const
     s.q_over_p = PeakOf(r.q_over_p, k0, k1, ps);
     s.min_wheel_load_n = PeakOf(r.min_wheel_load_n, k0, k1, ps, /*lowest=*/true);
     s.rail_deflection_m = PeakOf(r.rail_deflection_m, k0, k1, ps);
+    for (std::size_t k = k0; k < k1; ++k)
+      if (r.wheel_lift_s[k] > 0) {
+        if (std::isnan(s.wheel_lift_first_m)) s.wheel_lift_first_m = ps.ChainageAt(h * static_cast<double>(k));
+        s.wheel_lift_s += r.wheel_lift_s[k];
+      }
     out.segments.push_back(std::move(s));
   }
   return out;

@@ -45,7 +45,7 @@ constexpr const char* kSectionColumns =
     "max_acc_y_chainage_m, max_acc_y_bogie1_ms2, max_acc_y_bogie2_ms2, sperling_wz_z, sperling_wz_y, wb_rms_z_ms2, "
     "wd_rms_y_ms2, max_unloading_ratio, max_q_over_p, min_wheel_load_kn, max_rail_deflection_mm, frf_max_acc_z_ms2, "
     "measured_max_acc_z_ms2, measured_max_acc_y_ms2, measured_corr_z, measured_corr_y, ratio_z, ratio_y, severity, "
-    "n_mv, a_zp95_wb_ms2, a_yp95_wd_ms2, n_mv_reason";
+    "n_mv, a_zp95_wb_ms2, a_yp95_wd_ms2, n_mv_reason, wheel_lift_s";
 }  // namespace
 
 long long Database::StoreResponse(long long analysis_id, long long run_id, const response::ResponseAnalysis& r,
@@ -84,7 +84,7 @@ long long Database::StoreResponse(long long analysis_id, long long run_id, const
     const long long rid = db_->getLastInsertRowid();
 
     std::string marks;
-    for (int k = 0; k < 38; ++k) marks += ",?";
+    for (int k = 0; k < 39; ++k) marks += ",?";
     SQLite::Statement sec(*db_, fmt::format("INSERT INTO section_responses (response_id, {}) VALUES (?{})",
                                             kSectionColumns, marks));
     for (const auto& s : r.sections) {
@@ -130,6 +130,7 @@ long long Database::StoreResponse(long long analysis_id, long long run_id, const
       Real(sec, c++, val(s.a_zp95_ms2));
       Real(sec, c++, val(s.a_yp95_ms2));
       sec.bind(c++, scored ? s.n_mv_reason : std::string());
+      Real(sec, c++, val(s.wheel_lift_s));
       sec.exec();
       sec.reset();
     }
@@ -227,6 +228,7 @@ std::optional<StoredResponse> Database::LoadResponse(long long run_id) const {
       x.a_zp95_ms2 = Real(sq.getColumn(c++));
       x.a_yp95_ms2 = Real(sq.getColumn(c++));
       x.n_mv_reason = sq.getColumn(c++).getString();
+      x.wheel_lift_s = Real(sq.getColumn(c++));  // NULL: not scored, or stored before db/014
       s.sections.push_back(std::move(x));
     }
     return s;

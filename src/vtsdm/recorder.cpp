@@ -19,7 +19,7 @@ double MaxQOverP(const CreepModel& creep, const VectorRef& q, const VectorRef& v
     const double lateral = creep.f22_n * std::abs(v(o) / speed_ms - q(o + 3));
     for (int side = 0; side < 2; ++side) {
       const double p = loads[2 * w + side];
-      worst = std::max(worst, p > 0 ? lateral / p : std::numeric_limits<double>::infinity());
+      if (p > 0) worst = std::max(worst, lateral / p);
     }
   }
   return worst;
@@ -49,6 +49,12 @@ void Recorder::Step(long long step, long long total_steps, double t, double lead
   const double q_over_p = MaxQOverP(creep_, q, v, o_.speed_ms, loads);
   r_.max_q_over_p = std::max(r_.max_q_over_p, q_over_p);
   r_.max_rail_deflection_m = std::max(r_.max_rail_deflection_m, rail_deflection_m);
+  // Wheel lift: the Hertz contact of some wheel open over this step (docs/model.md, "Wheel lift").
+  const int lifted = static_cast<int>(std::count_if(loads.begin(), loads.end(), [](double p) { return !(p > 0); }));
+  if (lifted > 0) {
+    if (std::isnan(r_.wheel_lift_first_lead_m)) r_.wheel_lift_first_lead_m = lead;
+    r_.wheel_lift_s += o_.newmark.dt_s;
+  }
   // Range of validity (docs/model.md): each wheelset's lateral displacement relative to the
   // track's alignment at its own position must stay within the flange clearance. A non-finite
   // state is outside too (the comparison is written so that NaN fails it).
@@ -70,6 +76,7 @@ void Recorder::Step(long long step, long long total_steps, double t, double lead
     s.max_wheel_load_n = pmax;
     s.max_q_over_p = q_over_p;
     s.max_unloading_ratio = unloading;
+    s.wheels_lifted = lifted;
     s.bogie1_z_m = q(6) - q_static_(6);
     s.wheelset1_z_m = q(16) - q_static_(16);
     s.rail_deflection_m = rail_deflection_m;

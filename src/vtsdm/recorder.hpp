@@ -11,8 +11,10 @@
 
 namespace trackwave::vtsdm::detail {
 
-// Largest derailment quotient Q/P over the wheels: Q the lateral creep force of a wheel,
-// f22 |y'/v - psi| of its wheelset, P its normal load.
+// Largest derailment quotient Q/P over the wheels in contact (P > 0): Q the lateral creep
+// force of a wheel, f22 |y'/v - psi| of its wheelset, P its normal load. A lifted wheel (P = 0)
+// has no Q/P (no contact, no creep force): it is reported as wheel lift instead; 0 if no wheel
+// is in contact.
 using VectorRef = Eigen::Ref<const Eigen::VectorXd>;
 double MaxQOverP(const CreepModel& creep, const VectorRef& q, const VectorRef& v, double speed_ms,
                  const std::array<double, kWheels>& loads);

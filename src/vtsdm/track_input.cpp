@@ -92,6 +92,8 @@ ResponseSeries SimulateTrackInput(const VehicleParameters& vehicle, const RailIn
   for (auto* v : {&out.acc_z[0], &out.acc_z[1], &out.acc_z[2], &out.acc_y[0], &out.acc_y[1], &out.acc_y[2],
                   &out.unloading_ratio, &out.q_over_p, &out.min_wheel_load_n, &out.rail_deflection_m})
     v->assign(n, 0.0);
+  out.wheel_lift_s.assign(n, 0.0);
+  double lift_pending_s = 0;  // wheel lift since the last grid point was passed
   // Resampled on the fly: between two recorded steps (u0, s0) and (u1, s1), every grid point
   // k h in (u0, u1] gets the linear interpolation.
   constexpr int kFields = 10;
@@ -110,6 +112,7 @@ ResponseSeries SimulateTrackInput(const VehicleParameters& vehicle, const RailIn
   o.on_sample = [&](const SimulationSample& s) {
     const double u = s.lead_position_m - x_lead;
     fields(s, cur);
+    if (s.wheels_lifted > 0) lift_pending_s += o.newmark.dt_s;
     if (!have_prev) {
       prev = cur;
       u_prev = u;
@@ -123,6 +126,8 @@ ResponseSeries SimulateTrackInput(const VehicleParameters& vehicle, const RailIn
                                                        &out.unloading_ratio, &out.q_over_p,
                                                        &out.min_wheel_load_n, &out.rail_deflection_m};
       for (int f = 0; f < kFields; ++f) (*dst[f])[next] = prev[f] + w * (cur[f] - prev[f]);
+      out.wheel_lift_s[next] = lift_pending_s;  // counted whole, not sampled: a lift between grid points is kept
+      lift_pending_s = 0;
       ++next;
     }
     prev = cur;

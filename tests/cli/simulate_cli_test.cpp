@@ -260,4 +260,54 @@ TEST_F(SimulateCli, RunsOutsideTheModelAreShownAndStoredAsOutsideModel) {
   EXPECT_EQ(j["segments"][0]["status"], "outside_model");
 }
 
+TEST_F(SimulateCli, AWheelThatLiftsIsReportedAndQOverPStaysANumber) {
+  // sample_data/line_a_up.csv at 350 km/h on the flexible track: the 12 mm, 8 m D1 dip at
+  // 107 300 m lifts a wheel (docs/model.md "Wheel lift": the one-wheel model on the P2
+  // resonance unloads it 0.96-1.0 on the dip alone). Before, the section read ok with
+  // max_q_over_p null (Q / 0); now Q/P is over the wheels in contact and the lift is reported.
+  const std::string sim = "simulate --vehicle sample_data/vehicles/crh380.toml --speed 350 --track flexible "
+                          "--format json --input sample_data/line_a_up.csv";
+  auto r = Run(sim);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& s = j["segments"][0];
+  ASSERT_TRUE(s["max_q_over_p"]["value"].is_number()) << s.dump();
+  EXPECT_LT(s["max_q_over_p"]["value"].get<double>(), 0.2);
+  EXPECT_EQ(s["min_wheel_load_kn"]["value"].get<double>(), 0.0);
+  EXPECT_GT(s["wheel_lift_s"].get<double>(), 0.005);
+  EXPECT_LT(s["wheel_lift_s"].get<double>(), 0.2);
+  // The carbody centre, 10 m behind the leading wheelset, as it enters the dip.
+  EXPECT_NEAR(s["wheel_lift_first_m"].get<double>(), 107290, 5);
+  EXPECT_EQ(j["wheel_lift_s"], s["wheel_lift_s"].get<double>() + j["segments"][1]["wheel_lift_s"].get<double>());
+  EXPECT_TRUE(j["max_q_over_p"].is_number());
+
+  // analyze stores it per section, and says so.
+  const auto db = (dir_ / "t.db").string();
+  ASSERT_EQ(Run("ingest sample_data/line_a_up.csv --db " + db).status, 0);
+  r = Run("analyze --db " + db + " --run 1 --vehicle sample_data/vehicles/crh380.toml --track flexible --engine time "
+          "--line-speed-kmh 350 --format json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto a = nlohmann::json::parse(r.out)["runs"][0];
+  EXPECT_EQ(a["response"]["sections_with_wheel_lift"], 1);
+  EXPECT_EQ(a["response"]["maxima"]["wheel_lift_s"]["section_m"], nlohmann::json::array({107200.0, 107400.0}));
+  bool warned = false;
+  for (const auto& w : a["warnings"]) warned |= w.get<std::string>().find("wheel lift (a wheel load of 0) in 1 scored section") != std::string::npos;
+  EXPECT_TRUE(warned) << a["warnings"].dump();
+  r = Run("sections --db " + db + " --run 1 --format json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto sections = nlohmann::json::parse(r.out);
+  int lifted = 0;
+  for (const auto& x : sections["sections"]) {
+    const auto& resp = x["response"];
+    if (resp.is_null() || resp["status"] != "scored") continue;
+    ASSERT_TRUE(resp["max_q_over_p"].is_number()) << x.dump();
+    ASSERT_TRUE(resp["wheel_lift_s"].is_number()) << x.dump();
+    if (resp["wheel_lift_s"].get<double>() == 0) continue;
+    ++lifted;
+    EXPECT_EQ(x["section_start_m"], 107200.0);
+    EXPECT_EQ(resp["min_wheel_load_kn"].get<double>(), 0.0);
+  }
+  EXPECT_EQ(lifted, 1);
+}
+
 }  // namespace

@@ -66,7 +66,11 @@ struct SectionResponse {
   double n_mv = std::numeric_limits<double>::quiet_NaN();
   double a_zp95_ms2 = std::numeric_limits<double>::quiet_NaN(), a_yp95_ms2 = std::numeric_limits<double>::quiet_NaN();
   std::string n_mv_reason;
+  /// Over the 8 wheels; Q/P over the wheels in contact (P > 0).
   double max_unloading_ratio = 0, max_q_over_p = 0, min_wheel_load_n = 0, max_rail_deflection_m = 0;
+  /// Wheel lift [s]: how long at least one wheel was out of contact (P = 0) in the scored window
+  /// (ResponseSeries::wheel_lift_s; 0: none).
+  double wheel_lift_s = 0;
   double frf_max_acc_z_ms2 = 0;        ///< auto: the frf value that sent the section to the time engine
   std::optional<double> measured_max_acc_z_ms2, measured_max_acc_y_ms2, measured_corr_z, measured_corr_y;
   double ratio_z = 0, ratio_y = 0;     ///< max acc / allowable

@@ -5,6 +5,7 @@
 /// way measured geometry becomes model input), each prepared segment is run on its own from
 /// static equilibrium, and every maximum is taken over the segment's scored window (outside the
 /// lead-in and lead-out tapers), with the chainage where it occurs.
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -36,7 +37,11 @@ struct SegmentRun {
   long long steps = 0, not_converged_steps = 0;
   /// Over the window: largest magnitudes (min_wheel_load_n: the smallest value).
   Peak acc_z[3], acc_y[3];  ///< centre, above bogie 1 (leading), above bogie 2
-  Peak unloading_ratio, q_over_p, min_wheel_load_n, rail_deflection_m;
+  Peak unloading_ratio, q_over_p, min_wheel_load_n, rail_deflection_m;  ///< q_over_p: over the wheels in contact
+  /// Wheel lift over the window: how long at least one wheel was out of contact (P = 0) [s], and
+  /// the chainage (carbody centre) of the first grid point that saw it (NaN if none).
+  double wheel_lift_s = 0;
+  double wheel_lift_first_m = std::numeric_limits<double>::quiet_NaN();
   vtsdm::ResponseSeries series;  ///< on the prepared grid, in travel order (lateral in the travel frame)
   std::vector<unsigned char> bridged;  ///< on the same grid: 1 where a masked input sample was bridged
   double direction = 1;          ///< +1 travel with the chainage

@@ -10,6 +10,7 @@
 /// modal analysis holds each contact point to the rails by a stiff spring (1e8 N/m) instead,
 /// as at standstill.
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -106,6 +107,7 @@ struct SimulationSample {
   double bogie1_z_m;
   double wheelset1_z_m;
   double rail_deflection_m;        ///< largest downward rail deflection under a wheel (0 on rigid rails)
+  int wheels_lifted = 0;           ///< wheels out of contact (P = 0) at this step
 };
 
 struct SimulationResult {
@@ -117,9 +119,14 @@ struct SimulationResult {
   double max_carbody_acc_ms2 = 0;  ///< in the excitation's direction; sine: over the last 3 waves before the lead wheelset leaves it
   double max_carbody_acc_window_start_m = 0;
   double max_carbody_acc_window_end_m = 0;
-  double max_q_over_p = 0;
+  double max_q_over_p = 0;         ///< over the wheels in contact (P > 0); a lifted wheel is wheel lift
   double max_unloading_ratio = 0;
   double min_wheel_load_n = 0;
+  /// Wheel lift (docs/model.md "Wheel lift"): the time during which at least one wheel was out
+  /// of contact (P = 0), over the whole run, and where the leading wheelset was when it first
+  /// happened (NaN if never).
+  double wheel_lift_s = 0;
+  double wheel_lift_first_lead_m = std::numeric_limits<double>::quiet_NaN();
   double max_rail_deflection_m = 0;  ///< under the wheels; 0 on the rigid track
   /// Largest |y_wheelset - alignment| over the wheelsets and the whole run, the alignment at each
   /// wheelset's own position (the rails' lateral deflection, under 0.3 mm, is not included).

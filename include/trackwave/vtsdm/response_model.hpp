@@ -44,6 +44,11 @@ struct ResponseSeries {
   std::vector<double> q_over_p;          ///< max over the wheels of |Q| / P
   std::vector<double> min_wheel_load_n;
   std::vector<double> rail_deflection_m; ///< largest downward rail deflection under a wheel (time engine, flexible track)
+  /// Wheel lift [s]: how long at least one wheel was out of contact (P <= 0) between the previous
+  /// grid point and this one (time engine: summed over its steps; frf engine: the sample's time
+  /// h / v where its linear wheel load reaches 0, which it cannot model beyond). Q/P is over the
+  /// wheels in contact.
+  std::vector<double> wheel_lift_s;
   std::string status = "ok";             ///< "ok", "outside_model" or "not_converged" (time engine)
   std::string message;
   long long steps = 0, not_converged_steps = 0;
