@@ -5,7 +5,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
+#include <tuple>
 #include <sstream>
 #include <unistd.h>
 
@@ -134,6 +136,75 @@ TEST_F(Batch, ARerunAddsNothingAndTheJobCountChangesNothing) {
   }
   EXPECT_EQ(ids[0], ids[1]);
   EXPECT_EQ(findings[0], findings[1]);
+}
+
+// The reference stored by an earlier batch: the worker leaves the analysis to the writer, which
+// makes it once, on aligned chainage, from the record in memory: the analysis `analyze` would
+// store for the run (loaded back from the database).
+TEST_F(Batch, ARunWhoseReferenceIsStoredIsAnalysedOnceOnAlignedChainage) {
+  store::Database db(Db());
+  Plan(db);
+  fs::copy_file(kSource + "/sample_data/line_a_up.csv", dir_ / "inbox" / "a_first.csv");
+  ASSERT_EQ(ProcessInbox(db, options_).Count(BatchStatus::kIngested), 1);
+  fs::copy_file(kSource + "/sample_data/line_a_up_20261218.csv", dir_ / "inbox" / "b_later.csv");
+  const auto s = ProcessInbox(db, options_);
+  ASSERT_EQ(s.Count(BatchStatus::kIngested), 1);
+  const long long id = s.files[0].run_id;
+  const auto a = db.LoadAlignment(id);
+  ASSERT_TRUE(a.has_value());
+  EXPECT_EQ(a->reference_run_id, 1);
+  const auto stored = db.LoadAnalysis(id);
+  ASSERT_TRUE(stored.has_value());
+  EXPECT_EQ(stored->chainage_frame, "aligned");
+  const auto batch_stats = db.LoadSectionStats(stored->id);
+  const auto again = AnalyseRun(db, id, *options_.analysis);
+  ASSERT_EQ(batch_stats.size(), again.result.stats.size());
+  ASSERT_GT(batch_stats.size(), 100u);
+  std::map<std::tuple<Channel, std::string, double>, const scoring::SectionStat*> by_key;
+  for (const auto& y : again.result.stats) by_key[{y.channel, y.band, y.section_start_m}] = &y;
+  for (const auto& x : batch_stats) {
+    const auto it = by_key.find({x.channel, x.band, x.section_start_m});
+    ASSERT_NE(it, by_key.end()) << x.band << " at " << x.section_start_m;
+    const auto& y = *it->second;
+    // Both from the same record on the same correction (one in memory, one read back): the
+    // same to rounding.
+    if (std::isfinite(y.std_m)) {
+      EXPECT_NEAR(x.std_m, y.std_m, 1e-12) << x.band << " at " << x.section_start_m;
+    }
+    if (std::isfinite(y.peak_m)) {
+      EXPECT_NEAR(x.peak_m, y.peak_m, 1e-12) << x.band << " at " << x.section_start_m;
+    }
+  }
+  EXPECT_EQ(s.files[0].findings, CountBySeverity(again.result));
+  EXPECT_GT(s.files[0].findings[1] + s.files[0].findings[2] + s.files[0].findings[3], 0);
+}
+
+// A run whose track has a stored run but which is itself the earliest (an old recording
+// delivered late) has no reference: the analysis the worker left to the writer is made on
+// recorded chainage, the same as in a database of its own.
+TEST_F(Batch, ADeferredAnalysisIsMadeWhenTheRunIsNotAligned) {
+  store::Database db(Db());
+  Plan(db);
+  fs::copy_file(kSource + "/sample_data/line_a_up_20261218.csv", dir_ / "inbox" / "b_undated.csv");
+  ASSERT_EQ(ProcessInbox(db, options_).Count(BatchStatus::kIngested), 1);
+  fs::copy_file(kSource + "/sample_data/line_a_up.csv", dir_ / "inbox" / "a_dated.csv");  // 2026-11-20
+  const auto s = ProcessInbox(db, options_);
+  ASSERT_EQ(s.Count(BatchStatus::kIngested), 1);
+  const long long id = s.files[0].run_id;
+  EXPECT_FALSE(db.LoadAlignment(id).has_value());
+  const auto stored = db.LoadAnalysis(id);
+  ASSERT_TRUE(stored.has_value());
+  EXPECT_EQ(stored->chainage_frame, "recorded");
+
+  const std::string alone = (dir_ / "alone.db").string();
+  fs::create_directories(dir_ / "inbox");
+  fs::copy_file(kSource + "/sample_data/line_a_up.csv", dir_ / "inbox" / "a_dated.csv");
+  store::Database other(alone);
+  Plan(other);
+  const auto t = ProcessInbox(other, options_);
+  ASSERT_EQ(t.Count(BatchStatus::kIngested), 1);
+  EXPECT_EQ(s.files[0].findings, t.files[0].findings);
+  EXPECT_EQ(db.LoadSectionStats(stored->id).size(), other.LoadSectionStats(other.LoadAnalysis(t.files[0].run_id)->id).size());
 }
 
 TEST_F(Batch, ALaterRunOfTheLineIsAlignedAndAnalysedOnAlignedChainage) {
