@@ -426,9 +426,14 @@ ResponseAnalysis ScoreResponse(const TrackRecord& record, const ResponseOptions&
     if (longest)
       out.warnings.push_back(fmt::format(
           "wheel lift (a wheel load of 0) in {} scored section{}: longest {:.1f} ms at {:.0f}-{:.0f} m ({} engine); Q/P "
-          "there is over the wheels in contact (docs/model.md \"Wheel lift\")",
+          "there is over the wheels in contact and overstated near lift (linear creep, not limited by friction){} "
+          "(docs/model.md \"Wheel lift\")",
           lifted, lifted == 1 ? "" : "s", 1e3 * longest->wheel_lift_s, longest->section_start_m, longest->section_end_m,
-          longest->engine));
+          longest->engine,
+          longest->engine == "frf"
+              ? "; the frf engine has no loss of contact, so its wheel loads there are not valid: check with --engine "
+                "time --track flexible, or a --response-band whose lower edge is above v / 45 Hz"
+              : ""));
   }
   if (out.outside_model_sections > 0)
     out.warnings.push_back(fmt::format(
