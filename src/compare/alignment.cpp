@@ -5,10 +5,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <complex>
+#include <future>
 #include <limits>
 
 #include "trackwave/core/error.hpp"
+#include "trackwave/core/trace.hpp"
 #include "trackwave/dsp/bandpass.hpp"
 #include "trackwave/dsp/fft.hpp"
 
@@ -76,20 +79,46 @@ Ncc Correlate(const Grid& r, const Grid& q, long long base, std::size_t i0, std:
   for (std::size_t c = 0; c < r.channels.size(); ++c) {
     const double* a = r.channels[c].data();
     const double* b = q.channels[c].data() + shift;
-    double num = 0, er = 0, eq = 0;
-    std::size_t cnt = 0;
-    for (long long i = lo; i < hi; ++i) {
+    // Four doubles at a time (GCC/Clang vector extensions), two sets of partial sums for
+    // instruction-level parallelism: a masked (NaN) sample on either side contributes nothing.
+    // The sums are those of one running sum over the valid pairs, added in another order.
+    using V = double __attribute__((vector_size(32)));
+    V num[2] = {}, er[2] = {}, eq[2] = {}, cnt[2] = {};
+    const V zero = {}, one = {1, 1, 1, 1};
+    long long i = lo;
+    for (; i + 8 <= hi; i += 8) {
+      for (int k = 0; k < 2; ++k) {
+        V x, y;
+        std::memcpy(&x, a + i + 4 * k, sizeof x);
+        std::memcpy(&y, b + i + 4 * k, sizeof y);
+        const auto both = (x == x) & (y == y);  // false where either is NaN
+        const V x0 = both ? x : zero, y0 = both ? y : zero;
+        num[k] += x0 * y0;
+        er[k] += x0 * x0;
+        eq[k] += y0 * y0;
+        cnt[k] += both ? one : zero;
+      }
+    }
+    double n = 0, e1 = 0, e2 = 0, m = 0;
+    for (int k = 0; k < 2; ++k)
+      for (int j = 0; j < 4; ++j) {
+        n += num[k][j];
+        e1 += er[k][j];
+        e2 += eq[k][j];
+        m += cnt[k][j];
+      }
+    for (; i < hi; ++i) {
       const double x = a[i], y = b[i];
       if (std::isnan(x) || std::isnan(y)) continue;
-      num += x * y;
-      er += x * x;
-      eq += y * y;
-      ++cnt;
+      n += x * y;
+      e1 += x * x;
+      e2 += y * y;
+      m += 1;
     }
-    out.num += num;
-    out.er += er;
-    out.eq += eq;
-    out.count = std::max(out.count, static_cast<double>(cnt));
+    out.num += n;
+    out.er += e1;
+    out.eq += e2;
+    out.count = std::max(out.count, m);
   }
   return out;
 }
@@ -198,8 +227,13 @@ double ChainageCorrection::OffsetAt(double x) const {
 
 double ChainageCorrection::Invert(double y) const {
   // x = y - offset(x): a contraction, since |d offset / dx| is far below 1 for any odometer.
+  // At most 8 steps; one that changes nothing is the fixed point, and so are all after it.
   double x = y - OffsetAt(y);
-  for (int k = 0; k < 8; ++k) x = y - OffsetAt(x);
+  for (int k = 0; k < 8; ++k) {
+    const double next = y - OffsetAt(x);
+    if (next == x) break;
+    x = next;
+  }
   return x;
 }
 
@@ -225,9 +259,20 @@ Alignment AlignRuns(const TrackRecord& run, const TrackRecord& reference, const 
                                  "{:.1f}-{:.1f} m (searching offsets up to {:g} m; a window needs {:g} m)",
                                  r0, r1, q0, q1, o.max_offset_m, o.window_m));
 
-  // 1. Anchor: each block of the run against the reference, by FFT; the best block wins.
+  // The four grids (run and reference, anchor and window bands) are independent: they are
+  // filtered at once, three on threads of their own.
+  auto grid = [&](const TrackRecord& rec, double h, double band_min, double band_max) {
+    return std::async(std::launch::async, [&rec, &out, h, band_min, band_max] {
+      return MakeGrid(rec, out.channels, h, band_min, band_max);
+    });
+  };
+  auto run_window = grid(run, o.grid_m, o.window_band_min_m, o.window_band_max_m);
+  auto reference_window = grid(reference, o.grid_m, o.window_band_min_m, o.window_band_max_m);
+  auto reference_anchor = grid(reference, o.anchor_grid_m, o.anchor_band_min_m, o.anchor_band_max_m);
   const Grid ra = MakeGrid(run, out.channels, o.anchor_grid_m, o.anchor_band_min_m, o.anchor_band_max_m);
-  const Grid qa = MakeGrid(reference, out.channels, o.anchor_grid_m, o.anchor_band_min_m, o.anchor_band_max_m);
+  const Grid qa = reference_anchor.get();
+
+  // 1. Anchor: each block of the run against the reference, by FFT; the best block wins.
   const long long base_a = ra.origin - qa.origin;
   const auto block_n = static_cast<std::size_t>(std::llround(o.block_m / o.anchor_grid_m));
   const auto max_lag_a = static_cast<long long>(std::ceil(o.max_offset_m / o.anchor_grid_m));
@@ -254,9 +299,10 @@ Alignment AlignRuns(const TrackRecord& run, const TrackRecord& reference, const 
                                  "threshold {:.2f}: not the same track, or too different to trust",
                                  anchor_corr, o.block_m, out.anchor_offset_m, o.min_correlation));
 
+  trace::Mark("align: anchored");
   // 2. Windows, tracked outward from the anchor block: each searches around its neighbour.
-  const Grid rw = MakeGrid(run, out.channels, o.grid_m, o.window_band_min_m, o.window_band_max_m);
-  const Grid qw = MakeGrid(reference, out.channels, o.grid_m, o.window_band_min_m, o.window_band_max_m);
+  const Grid rw = run_window.get();
+  const Grid qw = reference_window.get();
   const long long base = rw.origin - qw.origin;
   const auto half_n = static_cast<long long>(std::llround(0.5 * o.window_m / o.grid_m));
   const auto search_n = static_cast<long long>(std::ceil(o.search_m / o.grid_m));
@@ -264,12 +310,17 @@ Alignment AlignRuns(const TrackRecord& run, const TrackRecord& reference, const 
   for (double c = r0 + 0.5 * o.window_m; c <= r1 - 0.5 * o.window_m + 1e-9; c += o.step_m) centres.push_back(c);
   if (centres.empty()) centres.push_back(0.5 * (r0 + r1));
   if (centres.back() < r1 - 0.5 * o.window_m - 0.25 * o.step_m) centres.push_back(r1 - 0.5 * o.window_m);
+  trace::Mark("align: window grids");
   const std::size_t start = static_cast<std::size_t>(
       std::min_element(centres.begin(), centres.end(),
                        [&](double a, double b) { return std::abs(a - anchor_centre) < std::abs(b - anchor_centre); }) -
       centres.begin());
   std::vector<ControlPoint> found(centres.size(), ControlPoint{kNaN, kNaN, 0});
-  auto window = [&](std::size_t k, double predicted_m) -> bool {
+  // Tried and rejected windows, per direction of tracking (the two run on their own threads).
+  struct Counts {
+    int tried = 0, rejected = 0;
+  };
+  auto window = [&](std::size_t k, double predicted_m, Counts& counts) -> bool {
     const long long mid = std::llround(centres[k] / o.grid_m) - rw.origin;
     const long long i0 = std::max<long long>(0, mid - half_n), i1 = std::min<long long>(static_cast<long long>(rw.size()), mid + half_n);
     const long long p = std::llround(predicted_m / o.grid_m);
@@ -285,10 +336,10 @@ Alignment AlignRuns(const TrackRecord& run, const TrackRecord& reference, const 
         best_j = j;
       }
     }
-    ++out.windows_tried;
+    ++counts.tried;
     // A peak on the edge of the search is not a peak: the true one lies outside.
     if (best_j <= 0 || best_j >= 2 * search_n || best < o.min_correlation) {
-      ++out.windows_rejected;
+      ++counts.rejected;
       return false;
     }
     // Parabolic interpolation of the peak between its neighbours.
@@ -298,12 +349,19 @@ Alignment AlignRuns(const TrackRecord& run, const TrackRecord& reference, const 
     found[k] = {centres[k], (static_cast<double>(p - search_n + best_j) + frac) * o.grid_m, best};
     return true;
   };
-  for (int dir : {+1, -1}) {
+  // Outward from the anchor in both directions: the two chains touch disjoint windows.
+  auto track = [&](int dir, Counts& counts) {
     double predicted = out.anchor_offset_m;
     for (long long k = static_cast<long long>(start) + (dir > 0 ? 0 : -1); k >= 0 && k < static_cast<long long>(centres.size()); k += dir) {
-      if (window(static_cast<std::size_t>(k), predicted)) predicted = found[static_cast<std::size_t>(k)].offset_m;
+      if (window(static_cast<std::size_t>(k), predicted, counts)) predicted = found[static_cast<std::size_t>(k)].offset_m;
     }
-  }
+  };
+  Counts up, down;
+  auto backward = std::async(std::launch::async, [&] { track(-1, down); });
+  track(+1, up);
+  backward.get();
+  out.windows_tried += up.tried + down.tried;
+  out.windows_rejected += up.rejected + down.rejected;
   std::vector<ControlPoint> pts;
   for (const auto& p : found)
     if (!std::isnan(p.offset_m)) pts.push_back(p);
@@ -361,6 +419,20 @@ TrackRecord ApplyCorrection(const TrackRecord& record, const ChainageCorrection&
     const double end = correction.Apply(seg.end_chainage_m());
     const std::size_t n = seg.size() < 2 ? seg.size()
                                          : static_cast<std::size_t>(std::floor((end - s.start_chainage_m) / s.spacing_m + 1e-9)) + 1;
+    // Where each output sample comes from in the recorded record, once for all channels.
+    std::vector<std::size_t> from(n);
+    std::vector<double> frac(n);
+    if (seg.size() >= 2) {
+      const double last = static_cast<double>(seg.size() - 1);
+      for (std::size_t i = 0; i < n; ++i) {
+        const double x = correction.Invert(s.ChainageAt(i));
+        const double t = std::clamp((x - seg.start_chainage_m) / seg.spacing_m, 0.0, last);
+        auto j = static_cast<std::size_t>(std::floor(t));
+        if (j >= seg.size() - 1) j = seg.size() - 2;
+        from[i] = j;
+        frac[i] = t - static_cast<double>(j);
+      }
+    }
     for (const auto& [c, v] : seg.channels) {
       std::vector<double> y(n, kNaN);
       for (std::size_t i = 0; i < n; ++i) {
@@ -368,11 +440,8 @@ TrackRecord ApplyCorrection(const TrackRecord& record, const ChainageCorrection&
           y[i] = v[i];
           continue;
         }
-        const double x = correction.Invert(s.ChainageAt(i));
-        const double t = std::clamp((x - seg.start_chainage_m) / seg.spacing_m, 0.0, static_cast<double>(v.size() - 1));
-        auto j = static_cast<std::size_t>(std::floor(t));
-        if (j >= v.size() - 1) j = v.size() - 2;
-        const double f = t - static_cast<double>(j);
+        const std::size_t j = from[i];
+        const double f = frac[i];
         y[i] = f == 0.0 ? v[j] : f == 1.0 ? v[j + 1] : v[j] * (1 - f) + v[j + 1] * f;
       }
       s.channels[c] = std::move(y);
