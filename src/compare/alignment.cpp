@@ -30,36 +30,66 @@ struct Grid {
   std::size_t size() const { return channels.empty() ? 0 : channels.front().size(); }
 };
 
-Grid MakeGrid(const TrackRecord& rec, const std::vector<Channel>& chans, double h, double band_min, double band_max) {
+/// Where a grid goes: its sample spacing and correlation band.
+struct GridSpec {
+  double h, band_min, band_max;
+};
+
+/// A grid of the record's chainage range for `spec`, every channel masked.
+Grid EmptyGrid(const TrackRecord& rec, const GridSpec& spec, std::size_t channels) {
   Grid g;
-  g.h = h;
+  g.h = spec.h;
   const double start = rec.segments.front().start_chainage_m, end = rec.segments.back().end_chainage_m();
-  g.origin = static_cast<long long>(std::ceil(start / h - 1e-9));
-  const auto last = static_cast<long long>(std::floor(end / h + 1e-9));
+  g.origin = static_cast<long long>(std::ceil(start / spec.h - 1e-9));
+  const auto last = static_cast<long long>(std::floor(end / spec.h + 1e-9));
   const std::size_t n = last >= g.origin ? static_cast<std::size_t>(last - g.origin + 1) : 0;
-  for (Channel c : chans) {
-    std::vector<double> out(n, kNaN);
+  g.channels.assign(channels, std::vector<double>(n, kNaN));
+  return g;
+}
+
+/// Samples `y` (segment `seg` filtered) at the grid points the segment covers, linearly.
+void Resample(const Segment& seg, const std::vector<double>& y, const Grid& g, std::vector<double>& out) {
+  const double h = g.h;
+  const auto g0 = static_cast<long long>(std::ceil(seg.start_chainage_m / h - 1e-9));
+  const auto g1 = static_cast<long long>(std::floor(seg.end_chainage_m() / h + 1e-9));
+  for (long long k = g0; k <= g1; ++k) {
+    const double t = (static_cast<double>(k) * h - seg.start_chainage_m) / seg.spacing_m;
+    auto i = static_cast<std::size_t>(std::max(0.0, std::floor(t)));
+    if (i >= y.size() - 1) i = y.size() - 2;
+    const double f = std::clamp(t - static_cast<double>(i), 0.0, 1.0);
+    out[static_cast<std::size_t>(k - g.origin)] = y[i] * (1 - f) + y[i + 1] * f;  // NaN if either neighbour is masked
+  }
+}
+
+/// The record's band-filtered channels on the grids of `specs` (channel c of every grid is
+/// chans[c]), NaN where masked or in a gap. One band-pass per channel and segment serves all
+/// grids (a shared forward transform), and each channel is filtered on a thread of its own.
+std::vector<Grid> MakeGrids(const TrackRecord& rec, const std::vector<Channel>& chans, const std::vector<GridSpec>& specs) {
+  std::vector<Grid> grids;
+  for (const auto& spec : specs) grids.push_back(EmptyGrid(rec, spec, chans.size()));
+  auto fill = [&](std::size_t c) {
     for (const auto& seg : rec.segments) {
       if (seg.size() < 2) continue;
       const double length = seg.end_chainage_m() - seg.start_chainage_m;
-      const dsp::Band band{"align", std::max(band_min, 2.5 * seg.spacing_m), band_max};
-      // A segment shorter than the band's longest wavelength carries no usable correlation.
-      if (length < band.max_wavelength_m || band.min_wavelength_m >= band.max_wavelength_m) continue;
-      const auto y = dsp::BandpassZeroPhase(seg.channels.at(c), seg.spacing_m, band);
-      const auto g0 = static_cast<long long>(std::ceil(seg.start_chainage_m / h - 1e-9));
-      const auto g1 = static_cast<long long>(std::floor(seg.end_chainage_m() / h + 1e-9));
-      for (long long k = g0; k <= g1; ++k) {
-        const double t = (static_cast<double>(k) * h - seg.start_chainage_m) / seg.spacing_m;
-        auto i = static_cast<std::size_t>(std::max(0.0, std::floor(t)));
-        if (i >= y.size() - 1) i = y.size() - 2;
-        const double f = std::clamp(t - static_cast<double>(i), 0.0, 1.0);
-        const double v = y[i] * (1 - f) + y[i + 1] * f;  // NaN if either neighbour is masked
-        out[static_cast<std::size_t>(k - g.origin)] = v;
+      std::vector<dsp::Band> bands;
+      std::vector<std::size_t> which;  // the grid of each band
+      for (std::size_t k = 0; k < specs.size(); ++k) {
+        const dsp::Band band{"align", std::max(specs[k].band_min, 2.5 * seg.spacing_m), specs[k].band_max};
+        // A segment shorter than the band's longest wavelength carries no usable correlation.
+        if (length < band.max_wavelength_m || band.min_wavelength_m >= band.max_wavelength_m) continue;
+        bands.push_back(band);
+        which.push_back(k);
       }
+      if (bands.empty()) continue;
+      const auto ys = dsp::BandpassZeroPhaseMany(seg.channels.at(chans[c]), seg.spacing_m, bands);
+      for (std::size_t b = 0; b < bands.size(); ++b) Resample(seg, ys[b], grids[which[b]], grids[which[b]].channels[c]);
     }
-    g.channels.push_back(std::move(out));
-  }
-  return g;
+  };
+  std::vector<std::future<void>> others;
+  for (std::size_t c = 1; c < chans.size(); ++c) others.push_back(std::async(std::launch::async, fill, c));
+  if (!chans.empty()) fill(0);
+  for (auto& f : others) f.get();
+  return grids;
 }
 
 /// Sums over channels of the masked cross products at one lag.
@@ -119,6 +149,59 @@ Ncc Correlate(const Grid& r, const Grid& q, long long base, std::size_t i0, std:
     out.er += e1;
     out.eq += e2;
     out.count = std::max(out.count, m);
+  }
+  return out;
+}
+
+/// Correlate() at the lags first_lag .. first_lag + count - 1. Where no sample is masked in the
+/// run's window or in the reference over all the lags, and every lag overlaps fully (the usual
+/// case), the energies come from sums computed once (the run's) and prefix sums (the
+/// reference's), and only the cross products are summed per lag: about 4x fewer operations,
+/// the same sums to rounding. Otherwise lag by lag.
+std::vector<Ncc> CorrelateLags(const Grid& r, const Grid& q, long long base, std::size_t i0, std::size_t i1,
+                               long long first_lag, std::size_t count) {
+  std::vector<Ncc> out(count);
+  const long long s0 = base + first_lag, s1 = s0 + static_cast<long long>(count) - 1;  // shifts
+  const bool inside = static_cast<long long>(i0) + s0 >= 0 && static_cast<long long>(i1) + s1 <= static_cast<long long>(q.size());
+  auto clean = [](const double* v, std::size_t n) { return std::none_of(v, v + n, [](double x) { return x != x; }); };
+  bool fast = inside && i1 > i0;
+  for (std::size_t c = 0; fast && c < r.channels.size(); ++c)
+    fast = clean(r.channels[c].data() + i0, i1 - i0) && clean(q.channels[c].data() + static_cast<long long>(i0) + s0, i1 - i0 + count - 1);
+  if (!fast) {
+    for (std::size_t j = 0; j < count; ++j) out[j] = Correlate(r, q, base, i0, i1, first_lag + static_cast<long long>(j));
+    return out;
+  }
+  const std::size_t n = i1 - i0;
+  std::vector<double> prefix(n + count);
+  for (auto& o : out) o.count = static_cast<double>(n);
+  for (std::size_t c = 0; c < r.channels.size(); ++c) {
+    const double* a = r.channels[c].data() + i0;
+    const double* b = q.channels[c].data() + static_cast<long long>(i0) + s0;
+    double er = 0;
+    for (std::size_t i = 0; i < n; ++i) er += a[i] * a[i];
+    prefix[0] = 0;
+    for (std::size_t i = 0; i + 1 < n + count; ++i) prefix[i + 1] = prefix[i] + b[i] * b[i];
+    using V = double __attribute__((vector_size(32)));
+    for (std::size_t j = 0; j < count; ++j) {
+      const double* bj = b + j;
+      V acc[2] = {};
+      std::size_t i = 0;
+      for (; i + 8 <= n; i += 8) {
+        for (int k = 0; k < 2; ++k) {
+          V x, y;
+          std::memcpy(&x, a + i + 4 * k, sizeof x);
+          std::memcpy(&y, bj + i + 4 * k, sizeof y);
+          acc[k] += x * y;
+        }
+      }
+      double num = 0;
+      for (int k = 0; k < 2; ++k)
+        for (int l = 0; l < 4; ++l) num += acc[k][l];
+      for (; i < n; ++i) num += a[i] * bj[i];
+      out[j].num += num;
+      out[j].er += er;
+      out[j].eq += prefix[j + n] - prefix[j];
+    }
   }
   return out;
 }
@@ -259,18 +342,15 @@ Alignment AlignRuns(const TrackRecord& run, const TrackRecord& reference, const 
                                  "{:.1f}-{:.1f} m (searching offsets up to {:g} m; a window needs {:g} m)",
                                  r0, r1, q0, q1, o.max_offset_m, o.window_m));
 
-  // The four grids (run and reference, anchor and window bands) are independent: they are
-  // filtered at once, three on threads of their own.
-  auto grid = [&](const TrackRecord& rec, double h, double band_min, double band_max) {
-    return std::async(std::launch::async, [&rec, &out, h, band_min, band_max] {
-      return MakeGrid(rec, out.channels, h, band_min, band_max);
-    });
-  };
-  auto run_window = grid(run, o.grid_m, o.window_band_min_m, o.window_band_max_m);
-  auto reference_window = grid(reference, o.grid_m, o.window_band_min_m, o.window_band_max_m);
-  auto reference_anchor = grid(reference, o.anchor_grid_m, o.anchor_band_min_m, o.anchor_band_max_m);
-  const Grid ra = MakeGrid(run, out.channels, o.anchor_grid_m, o.anchor_band_min_m, o.anchor_band_max_m);
-  const Grid qa = reference_anchor.get();
+  // The grids of both runs, for the anchor and for the windows; the reference's on a thread of
+  // its own.
+  const std::vector<GridSpec> specs{{o.anchor_grid_m, o.anchor_band_min_m, o.anchor_band_max_m},
+                                    {o.grid_m, o.window_band_min_m, o.window_band_max_m}};
+  auto reference_grids = std::async(std::launch::async, [&] { return MakeGrids(reference, out.channels, specs); });
+  const auto run_grids = MakeGrids(run, out.channels, specs);
+  const auto ref_grids = reference_grids.get();
+  const Grid &ra = run_grids[0], &qa = ref_grids[0];
+  trace::Mark("align: anchor grids");
 
   // 1. Anchor: each block of the run against the reference, by FFT; the best block wins.
   const long long base_a = ra.origin - qa.origin;
@@ -301,8 +381,7 @@ Alignment AlignRuns(const TrackRecord& run, const TrackRecord& reference, const 
 
   trace::Mark("align: anchored");
   // 2. Windows, tracked outward from the anchor block: each searches around its neighbour.
-  const Grid rw = run_window.get();
-  const Grid qw = reference_window.get();
+  const Grid &rw = run_grids[1], &qw = ref_grids[1];
   const long long base = rw.origin - qw.origin;
   const auto half_n = static_cast<long long>(std::llround(0.5 * o.window_m / o.grid_m));
   const auto search_n = static_cast<long long>(std::ceil(o.search_m / o.grid_m));
@@ -327,8 +406,10 @@ Alignment AlignRuns(const TrackRecord& run, const TrackRecord& reference, const 
     std::vector<double> v(static_cast<std::size_t>(2 * search_n + 1), -2.0);
     double best = -2;
     long long best_j = -1;
+    const auto lags = CorrelateLags(rw, qw, base, static_cast<std::size_t>(i0), static_cast<std::size_t>(i1), p - search_n,
+                                    static_cast<std::size_t>(2 * search_n + 1));
     for (long long j = 0; j <= 2 * search_n; ++j) {
-      const Ncc n = Correlate(rw, qw, base, static_cast<std::size_t>(i0), static_cast<std::size_t>(i1), p - search_n + j);
+      const Ncc& n = lags[static_cast<std::size_t>(j)];
       if (n.count < o.min_valid_fraction * static_cast<double>(2 * half_n)) continue;
       v[static_cast<std::size_t>(j)] = n.Value();
       if (v[static_cast<std::size_t>(j)] > best) {
