@@ -120,9 +120,12 @@ int RunSections(const std::vector<std::string>& args, Context& ctx) {
   }
   // Table and CSV: one line per section, the worst statistic and the response.
   const bool csv = format == "csv";
-  bool has_measured = false;
+  bool has_measured = false, has_lift = false;
   if (response)
-    for (const auto& s : response->sections) has_measured = has_measured || s.measured_max_acc_z_ms2.has_value();
+    for (const auto& s : response->sections) {
+      has_measured = has_measured || s.measured_max_acc_z_ms2.has_value();
+      has_lift = has_lift || (s.status == "scored" && s.wheel_lift_s > 0);
+    }
   if (csv)
     ctx.out << "section_start_m,section_end_m,speed_kmh,valid_fraction,response_status,max_acc_z_ms2,max_acc_z_chainage_m,"
                "max_acc_y_ms2,sperling_wz_z,sperling_wz_y,max_unloading_ratio,measured_max_acc_z_ms2,severity,measured_corr_z\n";
@@ -135,6 +138,8 @@ int RunSections(const std::vector<std::string>& args, Context& ctx) {
                            "km/h", "valid", "status", "az_m/s2", "at_m", "ay_m/s2", "Wz_z", "Wz_y", "unload", "severity");
     // The run's measured carbody acceleration beside the predicted one (the paper's 3.3 check).
     if (has_measured) ctx.out << fmt::format(" {:>9} {:>6}", "meas_az", "corr");
+    // Wheel lift (docs/model.md "Wheel lift"): time with a wheel out of contact in the window.
+    if (has_lift) ctx.out << fmt::format(" {:>7}", "lift_ms");
     ctx.out << "\n";
   }
   for (const auto& [k, r] : rows) {
@@ -157,7 +162,10 @@ int RunSections(const std::vector<std::string>& args, Context& ctx) {
                              x(s ? s->max_acc_y_ms2[0] : 0), x(s ? s->sperling_wz_z : 0, "{:.2f}"),
                              x(s ? s->sperling_wz_y : 0, "{:.2f}"), x(s ? s->max_unloading_ratio : 0),
                              ok ? scoring::SeverityName(s->severity) : "");
-    if (!csv) ctx.out << (has_measured ? fmt::format(" {:>9} {:>6}\n", measured, corr) : std::string("\n"));
+    if (csv) continue;
+    if (has_measured) ctx.out << fmt::format(" {:>9} {:>6}", measured, corr);
+    if (has_lift) ctx.out << fmt::format(" {:>7}", ok && s->wheel_lift_s > 0 ? Cell(1e3 * s->wheel_lift_s, "{:.1f}") : "");
+    ctx.out << "\n";
   }
   return 0;
 }

@@ -308,6 +308,9 @@ TEST_F(SimulateCli, AWheelThatLiftsIsReportedAndQOverPStaysANumber) {
     EXPECT_EQ(resp["min_wheel_load_kn"].get<double>(), 0.0);
   }
   EXPECT_EQ(lifted, 1);
+  r = Run("sections --db " + db + " --run 1");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("lift_ms"), std::string::npos) << r.out;
 }
 
 }  // namespace
