@@ -41,6 +41,13 @@ std::string ParametersJson(const compare::AlignmentOptions& o, const compare::Al
       .dump();
 }
 
+// The reference order: dated runs before undated ones, then by date, then by id.
+bool Earlier(const store::RunSummary& a, const store::RunSummary& b) {
+  if (a.recorded_date.empty() != b.recorded_date.empty()) return !a.recorded_date.empty();
+  if (a.recorded_date != b.recorded_date) return a.recorded_date < b.recorded_date;
+  return a.id < b.id;
+}
+
 }  // namespace
 
 std::optional<long long> DefaultReference(const store::Database& db, long long run_id) {
@@ -48,17 +55,9 @@ std::optional<long long> DefaultReference(const store::Database& db, long long r
   if (run.line.empty())
     throw InputError(fmt::format("run {} has no line name, so it has no default reference: give --reference ID "
                                  "(or ingest with --line)", run_id));
-  const store::RunSummary* best = nullptr;
-  const auto runs = db.ListRuns(run.line);
-  auto earlier = [](const store::RunSummary& a, const store::RunSummary& b) {
-    if (a.recorded_date.empty() != b.recorded_date.empty()) return !a.recorded_date.empty();
-    if (a.recorded_date != b.recorded_date) return a.recorded_date < b.recorded_date;
-    return a.id < b.id;
-  };
-  for (const auto& r : runs)
-    if (r.track == run.track && (!best || earlier(r, *best))) best = &r;
-  if (!best || best->id == run_id) return std::nullopt;
-  return best->id;
+  const auto best = EarliestRunOfTrack(db, run.line, run.track);
+  if (!best || *best == run_id) return std::nullopt;
+  return best;
 }
 
 AlignResult AlignRun(store::Database& db, long long run_id, std::optional<long long> reference,
@@ -95,18 +94,34 @@ AlignResult AlignRun(store::Database& db, long long run_id, std::optional<long l
     throw InputError(fmt::format("run {} against run {}: {}", run_id, *reference, e.what()));
   }
   trace::Mark("align: aligned");
-  auto& s = out.stored;
+  out.stored = StoreAlignment(db, run_id, *reference, out.alignment, options);
+  return out;
+}
+
+store::StoredAlignment StoreAlignment(store::Database& db, long long run_id, long long reference,
+                                      const compare::Alignment& alignment, const compare::AlignmentOptions& options) {
+  const auto ref_alignment = db.LoadAlignment(reference);
+  store::StoredAlignment s;
   s.run_id = run_id;
-  s.reference_run_id = *reference;
-  s.root_run_id = ref_alignment ? ref_alignment->root_run_id : *reference;
+  s.reference_run_id = reference;
+  s.root_run_id = ref_alignment ? ref_alignment->root_run_id : reference;
   s.method = "masked-ncc-windows";
-  s.parameters_json = ParametersJson(options, out.alignment);
-  s.offset_m = out.alignment.offset_m;
-  s.correlation = out.alignment.correlation;
-  s.correction = out.alignment.correction;
+  s.parameters_json = ParametersJson(options, alignment);
+  s.offset_m = alignment.offset_m;
+  s.correlation = alignment.correlation;
+  s.correction = alignment.correction;
   db.StoreAlignment(s);
   if (auto back = db.LoadAlignment(run_id)) s.aligned_at = back->aligned_at;
-  return out;
+  return s;
+}
+
+std::optional<long long> EarliestRunOfTrack(const store::Database& db, const std::string& line, const std::string& track) {
+  const store::RunSummary* best = nullptr;
+  const auto runs = db.ListRuns(line);
+  for (const auto& r : runs)
+    if (r.track == track && (!best || Earlier(r, *best))) best = &r;
+  if (!best) return std::nullopt;
+  return best->id;
 }
 
 TrackRecord LoadAlignedRecord(const store::Database& db, long long run_id, bool* aligned) {

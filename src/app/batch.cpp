@@ -47,9 +47,14 @@ struct Computed {
   std::optional<scoring::AnalysisResult> analysis;
   std::optional<response::ResponseAnalysis> response;
   std::vector<store::StoredPsd> psds;
-  /// The analysis was left to the writer: the run will be aligned (its line and track have
-  /// a stored run), and the analysis is then made on aligned chainage.
-  bool analysis_deferred = false;
+  /// The worker looked up the run's reference (its line and track had a stored run when the
+  /// batch began): `reference` is the earliest of them, `alignment` the run aligned to it (the
+  /// analysis is then on aligned chainage) or `alignment_error` why it could not be. The
+  /// writer uses them when the run's reference, once stored, is that run.
+  bool reference_looked_up = false;
+  std::optional<long long> reference;
+  std::optional<compare::Alignment> alignment;
+  std::string alignment_error;
   std::string error;             ///< a bad file: quarantine with this message
   std::exception_ptr fatal;      ///< anything else: stops the batch
 };
@@ -105,6 +110,15 @@ void WriteReason(const fs::path& quarantine, const fs::path& file, const std::st
   std::error_code ec;
   fs::rename(tmp, out, ec);
   if (ec) throw StorageError(fmt::format("{}: cannot write: {}", out.string(), ec.message()));
+}
+
+// The run's reference (DefaultReference), none when the run has no line name.
+std::optional<long long> ReferenceOf(const store::Database& db, long long run_id) {
+  try {
+    return DefaultReference(db, run_id);
+  } catch (const InputError&) {
+    return std::nullopt;
+  }
 }
 
 // Aligns a newly stored run (`record`, as stored) to its reference run, if it has one, and
@@ -226,12 +240,14 @@ class Pipeline {
   std::size_t cores() const { return cores_; }
 
   // What the workers need after reading: given once, before the writer takes any file.
-  // `tracks_with_runs`: TrackKey of every stored run with a line name.
+  // `tracks_with_runs`: TrackKey of every stored run with a line name; `db_path`: the
+  // database, which workers read their runs' references from.
   void Begin(const BatchOptions& options, std::unordered_set<std::string> known,
-             std::unordered_set<std::string> tracks_with_runs) {
+             std::unordered_set<std::string> tracks_with_runs, std::string db_path) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       options_ = &options;
+      db_path_ = std::move(db_path);
       known_ = std::move(known);
       tracks_with_runs_ = std::move(tracks_with_runs);
       if (options.analysis) {
@@ -408,14 +424,40 @@ class Pipeline {
         compute_psds();
       });
     }
-    // A run whose line and track have a stored run is aligned to it by the writer and then
-    // analysed on aligned chainage: an analysis here would be thrown away.
-    c.analysis_deferred = plan_ && tracks_with_runs_.count(TrackKey(run->record.metadata));
     RunAtRank(index, [&] {
+      // A run of a track with a stored run is aligned here, against the earliest of them (read
+      // on a connection of this worker's own), and analysed on aligned chainage.
+      std::optional<TrackRecord> aligned;
+      const std::string key = TrackKey(run->record.metadata);
+      if (!key.empty() && tracks_with_runs_.count(key)) {
+        try {
+          const store::Database reader(db_path_, store::OpenMode::kReadOnly);
+          const auto& m = run->record.metadata;
+          const auto track = m.find("track");
+          c.reference = EarliestRunOfTrack(reader, m.at("line"), track == m.end() ? std::string() : track->second);
+          c.reference_looked_up = true;
+          if (c.reference) {
+            const TrackRecord reference = LoadAlignedRecord(reader, *c.reference);
+            try {
+              c.alignment = compare::AlignRuns(run->record, reference);
+            } catch (const std::exception& e) {
+              if (!IsFileError(e)) throw;
+              c.alignment_error = e.what();  // the run stays on recorded chainage, with a note
+            }
+          }
+        } catch (const std::exception&) {
+          // Whatever went wrong reading the reference, the writer aligns the run instead.
+          c.reference_looked_up = false;
+          c.reference.reset();
+          c.alignment.reset();
+          c.alignment_error.clear();
+        }
+        if (c.alignment) aligned = compare::ApplyCorrection(run->record, c.alignment->correction);
+      }
+      const TrackRecord& record = aligned ? *aligned : run->record;
       Guard(c, [&] {
-        if (plan_ && !c.analysis_deferred) c.analysis = AnalyseRecord(run->record, *plan_);
-        if (plan_ && !c.analysis_deferred && options_->response)
-          c.response = ScoreRunResponse(run->record, *options_->response);
+        if (plan_) c.analysis = AnalyseRecord(record, *plan_);
+        if (plan_ && options_->response) c.response = ScoreRunResponse(record, *options_->response);
       });
     });
     trace::Mark("analysis done");
@@ -435,7 +477,10 @@ class Pipeline {
       slot.c.analysis = std::move(c.analysis);
       slot.c.response = std::move(c.response);
       slot.c.psds = std::move(c.psds);
-      slot.c.analysis_deferred = c.analysis_deferred;
+      slot.c.reference_looked_up = c.reference_looked_up;
+      slot.c.reference = c.reference;
+      slot.c.alignment = std::move(c.alignment);
+      slot.c.alignment_error = c.alignment_error;
       slot.c.error = c.error;
       slot.c.fatal = c.fatal;
       if (!slot.prepared) {  // serial: the first the writer hears of this file
@@ -457,6 +502,7 @@ class Pipeline {
   std::optional<AnalysisPlan> plan_;
   std::unordered_set<std::string> known_;
   std::unordered_set<std::string> tracks_with_runs_;
+  std::string db_path_;
   bool begun_ = false;
   std::condition_variable begin_;
   std::size_t jobs_ = 1, cores_ = 1;  // files in flight; cores each step of a file may use
@@ -543,7 +589,8 @@ BatchSummary ProcessInbox(store::Database& db, const BatchOptions& options, Inbo
   std::unordered_set<std::string> tracks_with_runs;
   for (const auto& r : db.ListRuns())
     if (!r.line.empty()) tracks_with_runs.insert(r.line + '\n' + r.track);
-  pipeline.Begin(options, std::unordered_set<std::string>(hashes.begin(), hashes.end()), std::move(tracks_with_runs));
+  pipeline.Begin(options, std::unordered_set<std::string>(hashes.begin(), hashes.end()), std::move(tracks_with_runs),
+                 db.path());
   std::optional<Checkpointer> checkpointer;
   if (files.size() > 1) {
     db.DisableAutoCheckpoint();
@@ -565,13 +612,6 @@ BatchSummary ProcessInbox(store::Database& db, const BatchOptions& options, Inbo
                               : StorePreparedRun(db, *c.run);
         trace::Mark("run stored");
         out.run_id = stored.run_id;
-        const auto correction =
-            stored.duplicate ? std::nullopt : AlignToReference(db, stored.run_id, c.run->record, &out.notes);
-        const bool aligned = correction.has_value();
-        // What the writer analyses: the record on aligned chainage, made from the one in memory
-        // (the same as reading it back).
-        std::optional<TrackRecord> to_analyse;
-        if (aligned && options.analysis) to_analyse = compare::ApplyCorrection(c.run->record, *correction);
         Computed rest = pipeline.Take(k);
         trace::Mark("results taken");
         taken = true;
@@ -580,9 +620,30 @@ BatchSummary ProcessInbox(store::Database& db, const BatchOptions& options, Inbo
         c.analysis = std::move(rest.analysis);
         c.response = std::move(rest.response);
         c.psds = std::move(rest.psds);
-        // Deferred for an alignment that did not come (the run is the earliest of its track,
-        // or the correlation was too weak): analysed here on recorded chainage.
-        if (rest.analysis_deferred && !to_analyse && !stored.duplicate && options.analysis) to_analyse = c.run->record;
+        bool aligned = false;
+        std::optional<TrackRecord> to_analyse;  // when the worker's analysis does not stand
+        if (!stored.duplicate) {
+          const auto reference = ReferenceOf(db, stored.run_id);
+          if (rest.reference_looked_up && rest.reference == reference) {
+            // The worker aligned the run to its reference: its alignment and analysis stand.
+            if (rest.alignment) {
+              StoreAlignment(db, stored.run_id, *reference, *rest.alignment);
+              aligned = true;
+            } else if (!rest.alignment_error.empty()) {
+              out.notes.push_back(fmt::format("not aligned to run {}: run {} against run {}: {}", *reference,
+                                              stored.run_id, *reference, rest.alignment_error));
+            }
+          } else {
+            // The reference is a run of this batch (or the worker could not read it): aligned
+            // here, from the record in memory, and analysed again on aligned chainage.
+            const auto correction = AlignToReference(db, stored.run_id, c.run->record, &out.notes);
+            aligned = correction.has_value();
+            if (options.analysis) {
+              if (correction) to_analyse = compare::ApplyCorrection(c.run->record, *correction);
+              else if (rest.alignment) to_analyse = c.run->record;  // the worker's correction does not apply
+            }
+          }
+        }
         c.run.reset();
         if (stored.duplicate) {
           out.status = BatchStatus::kDuplicate;

@@ -138,9 +138,9 @@ TEST_F(Batch, ARerunAddsNothingAndTheJobCountChangesNothing) {
   EXPECT_EQ(findings[0], findings[1]);
 }
 
-// The reference stored by an earlier batch: the worker leaves the analysis to the writer, which
-// makes it once, on aligned chainage, from the record in memory: the analysis `analyze` would
-// store for the run (loaded back from the database).
+// The reference stored by an earlier batch: the worker aligns the run to it and analyses it on
+// aligned chainage, once: the analysis `analyze` would store for the run (loaded back from the
+// database).
 TEST_F(Batch, ARunWhoseReferenceIsStoredIsAnalysedOnceOnAlignedChainage) {
   store::Database db(Db());
   Plan(db);
@@ -180,9 +180,9 @@ TEST_F(Batch, ARunWhoseReferenceIsStoredIsAnalysedOnceOnAlignedChainage) {
 }
 
 // A run whose track has a stored run but which is itself the earliest (an old recording
-// delivered late) has no reference: the analysis the worker left to the writer is made on
-// recorded chainage, the same as in a database of its own.
-TEST_F(Batch, ADeferredAnalysisIsMadeWhenTheRunIsNotAligned) {
+// delivered late) has no reference: the worker's alignment to the stored run does not apply,
+// and the writer analyses the run on recorded chainage, the same as in a database of its own.
+TEST_F(Batch, AWorkersAlignmentIsDroppedWhenTheRunIsItsTracksReference) {
   store::Database db(Db());
   Plan(db);
   fs::copy_file(kSource + "/sample_data/line_a_up_20261218.csv", dir_ / "inbox" / "b_undated.csv");

@@ -28,6 +28,15 @@ struct AlignResult {
 AlignResult AlignRun(store::Database& db, long long run_id, std::optional<long long> reference,
                      const compare::AlignmentOptions& options = {}, const TrackRecord* run_record = nullptr);
 
+/// Stores `alignment` of run `run_id` onto `reference` (computed with `options`), replacing an
+/// earlier one, as AlignRun does after computing it.
+store::StoredAlignment StoreAlignment(store::Database& db, long long run_id, long long reference,
+                                      const compare::Alignment& alignment, const compare::AlignmentOptions& options = {});
+
+/// The earliest stored run of a line and track (dated before undated, then by date, then by
+/// id): the reference the other runs of the track align to. Nothing when there is none.
+std::optional<long long> EarliestRunOfTrack(const store::Database& db, const std::string& line, const std::string& track);
+
 /// The stored record of a run, on aligned chainage when an alignment is stored (`aligned`
 /// says which).
 TrackRecord LoadAlignedRecord(const store::Database& db, long long run_id, bool* aligned = nullptr);
