@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -265,8 +266,21 @@ TEST_F(SimulateCli, AWheelThatLiftsIsReportedAndQOverPStaysANumber) {
   // 107 300 m lifts a wheel (docs/model.md "Wheel lift": the one-wheel model on the P2
   // resonance unloads it 0.96-1.0 on the dip alone). Before, the section read ok with
   // max_q_over_p null (Q / 0); now Q/P is over the wheels in contact and the lift is reported.
+  // 105.8-108.7 km of it (the dip 1.5 km after the start, past the lead-in and settling), to
+  // keep the test short.
+  const auto cut = (dir_ / "dip.csv").string();
+  {
+    std::ifstream in(fs::path(TRACKWAVE_SOURCE_DIR) / "sample_data/line_a_up.csv");
+    std::ofstream out(cut);
+    std::string line;
+    while (std::getline(in, line)) {
+      const bool data = !line.empty() && std::isdigit(static_cast<unsigned char>(line[0]));
+      if (data && (std::stod(line) < 105800 || std::stod(line) > 108700)) continue;
+      out << line << "\n";
+    }
+  }
   const std::string sim = "simulate --vehicle sample_data/vehicles/crh380.toml --speed 350 --track flexible "
-                          "--format json --input sample_data/line_a_up.csv";
+                          "--format json --input " + cut;
   auto r = Run(sim);
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
@@ -278,12 +292,13 @@ TEST_F(SimulateCli, AWheelThatLiftsIsReportedAndQOverPStaysANumber) {
   EXPECT_LT(s["wheel_lift_s"].get<double>(), 0.2);
   // The carbody centre, 10 m behind the leading wheelset, as it enters the dip.
   EXPECT_NEAR(s["wheel_lift_first_m"].get<double>(), 107290, 5);
-  EXPECT_EQ(j["wheel_lift_s"], s["wheel_lift_s"].get<double>() + j["segments"][1]["wheel_lift_s"].get<double>());
+  ASSERT_EQ(j["segments"].size(), 1u);
+  EXPECT_EQ(j["wheel_lift_s"], s["wheel_lift_s"]);
   EXPECT_TRUE(j["max_q_over_p"].is_number());
 
   // analyze stores it per section, and says so.
   const auto db = (dir_ / "t.db").string();
-  ASSERT_EQ(Run("ingest sample_data/line_a_up.csv --db " + db).status, 0);
+  ASSERT_EQ(Run("ingest " + cut + " --db " + db).status, 0);
   r = Run("analyze --db " + db + " --run 1 --vehicle sample_data/vehicles/crh380.toml --track flexible --engine time "
           "--line-speed-kmh 350 --format json");
   ASSERT_EQ(r.status, 0) << r.err;
