@@ -126,7 +126,8 @@ std::optional<long long> ReferenceOf(const store::Database& db, long long run_id
 // without an earlier run has none; an alignment that fails (no correlation found) is a note,
 // not a reason to refuse the file: the run stays on its recorded chainage.
 std::optional<compare::ChainageCorrection> AlignToReference(store::Database& db, long long run_id,
-                                                            const TrackRecord& record, std::vector<std::string>* notes) {
+                                                            const TrackRecord& record, unsigned threads,
+                                                            std::vector<std::string>* notes) {
   std::optional<long long> reference;
   try {
     reference = DefaultReference(db, run_id);
@@ -135,7 +136,9 @@ std::optional<compare::ChainageCorrection> AlignToReference(store::Database& db,
   }
   if (!reference) return std::nullopt;
   try {
-    return AlignRun(db, run_id, reference, {}, &record).alignment.correction;
+    compare::AlignmentOptions options;
+    options.threads = threads;
+    return AlignRun(db, run_id, reference, options, &record).alignment.correction;
   } catch (const std::exception& e) {
     if (!IsFileError(e)) throw;
     notes->push_back(fmt::format("not aligned to run {}: {}", *reference, e.what()));
@@ -439,7 +442,9 @@ class Pipeline {
           if (c.reference) {
             const TrackRecord reference = LoadAlignedRecord(reader, *c.reference);
             try {
-              c.alignment = compare::AlignRuns(run->record, reference);
+              compare::AlignmentOptions align;
+              align.threads = static_cast<unsigned>(cores_);
+              c.alignment = compare::AlignRuns(run->record, reference, align);
             } catch (const std::exception& e) {
               if (!IsFileError(e)) throw;
               c.alignment_error = e.what();  // the run stays on recorded chainage, with a note
@@ -636,7 +641,8 @@ BatchSummary ProcessInbox(store::Database& db, const BatchOptions& options, Inbo
           } else {
             // The reference is a run of this batch (or the worker could not read it): aligned
             // here, from the record in memory, and analysed again on aligned chainage.
-            const auto correction = AlignToReference(db, stored.run_id, c.run->record, &out.notes);
+            const auto correction = AlignToReference(db, stored.run_id, c.run->record,
+                                                     static_cast<unsigned>(pipeline.cores()), &out.notes);
             aligned = correction.has_value();
             if (options.analysis) {
               if (correction) to_analyse = compare::ApplyCorrection(c.run->record, *correction);

@@ -63,8 +63,10 @@ void Resample(const Segment& seg, const std::vector<double>& y, const Grid& g, s
 
 /// The record's band-filtered channels on the grids of `specs` (channel c of every grid is
 /// chans[c]), NaN where masked or in a gap. One band-pass per channel and segment serves all
-/// grids (a shared forward transform), and each channel is filtered on a thread of its own.
-std::vector<Grid> MakeGrids(const TrackRecord& rec, const std::vector<Channel>& chans, const std::vector<GridSpec>& specs) {
+/// grids (a shared forward transform), and each channel is filtered on a thread of its own
+/// (`launch` async), or one after the other (deferred).
+std::vector<Grid> MakeGrids(const TrackRecord& rec, const std::vector<Channel>& chans, const std::vector<GridSpec>& specs,
+                            std::launch launch) {
   std::vector<Grid> grids;
   for (const auto& spec : specs) grids.push_back(EmptyGrid(rec, spec, chans.size()));
   auto fill = [&](std::size_t c) {
@@ -86,7 +88,7 @@ std::vector<Grid> MakeGrids(const TrackRecord& rec, const std::vector<Channel>& 
     }
   };
   std::vector<std::future<void>> others;
-  for (std::size_t c = 1; c < chans.size(); ++c) others.push_back(std::async(std::launch::async, fill, c));
+  for (std::size_t c = 1; c < chans.size(); ++c) others.push_back(std::async(launch, fill, c));
   if (!chans.empty()) fill(0);
   for (auto& f : others) f.get();
   return grids;
@@ -346,8 +348,9 @@ Alignment AlignRuns(const TrackRecord& run, const TrackRecord& reference, const 
   // its own.
   const std::vector<GridSpec> specs{{o.anchor_grid_m, o.anchor_band_min_m, o.anchor_band_max_m},
                                     {o.grid_m, o.window_band_min_m, o.window_band_max_m}};
-  auto reference_grids = std::async(std::launch::async, [&] { return MakeGrids(reference, out.channels, specs); });
-  const auto run_grids = MakeGrids(run, out.channels, specs);
+  const auto launch = o.threads == 1 ? std::launch::deferred : std::launch::async;
+  auto reference_grids = std::async(launch, [&] { return MakeGrids(reference, out.channels, specs, launch); });
+  const auto run_grids = MakeGrids(run, out.channels, specs, launch);
   const auto ref_grids = reference_grids.get();
   const Grid &ra = run_grids[0], &qa = ref_grids[0];
   trace::Mark("align: anchor grids");
@@ -438,7 +441,7 @@ Alignment AlignRuns(const TrackRecord& run, const TrackRecord& reference, const 
     }
   };
   Counts up, down;
-  auto backward = std::async(std::launch::async, [&] { track(-1, down); });
+  auto backward = std::async(launch, [&] { track(-1, down); });
   track(+1, up);
   backward.get();
   out.windows_tried += up.tried + down.tried;

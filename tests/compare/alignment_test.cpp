@@ -80,6 +80,25 @@ TEST(Alignment, OdometerAheadAndLongMappedBackAlong10km) {
   EXPECT_NEAR(a.offset_m, -15.5, 0.5);
 }
 
+// The threads (grids by channel, the two tracking directions) change nothing: one thread gives
+// the same correction to the bit.
+TEST(Alignment, OneThreadGivesTheSameCorrection) {
+  const Truth t = MakeTruth(12000, 11);
+  const TrackRecord ref = Record(t, [](double x) { return x; }, 500, 11500, 0.2e-3, 100);
+  auto true_of = [](double xr) { return (xr - 13.0 + 0.0005 * 1000.0) / 1.0005; };
+  const TrackRecord run = Record(t, true_of, 1013, 11018, 0.2e-3, 200);
+  AlignmentOptions serial;
+  serial.threads = 1;
+  const Alignment a = AlignRuns(run, ref), b = AlignRuns(run, ref, serial);
+  ASSERT_EQ(a.correction.points.size(), b.correction.points.size());
+  for (std::size_t k = 0; k < a.correction.points.size(); ++k) {
+    EXPECT_EQ(a.correction.points[k].chainage_m, b.correction.points[k].chainage_m);
+    EXPECT_EQ(a.correction.points[k].offset_m, b.correction.points[k].offset_m);
+  }
+  EXPECT_EQ(a.windows_tried, b.windows_tried);
+  EXPECT_EQ(a.windows_rejected, b.windows_rejected);
+}
+
 // Gaps, a masked stretch and a run that covers only part of the reference.
 TEST(Alignment, GapsMaskedSamplesAndPartialOverlap) {
   const Truth t = MakeTruth(9000, 21);

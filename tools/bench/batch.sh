@@ -29,6 +29,10 @@ fi
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 thresholds=sample_data/thresholds_paper_table3.csv
+# FFT plans measured for this machine first, as docs/operations.md has it (`trackwave tune-fft`),
+# into the run's own wisdom file (the user's ~/.cache is left alone).
+export TRACKWAVE_FFT_WISDOM="$work/fftw-wisdom"
+build/trackwave tune-fft -q >/dev/null
 
 # batch JOBS|default FILE...: prints "wall_s max_rss_kib user_s sys_s" of one fresh batch into an empty
 # database.

@@ -4,7 +4,6 @@
 # into that database (each aligned to its reference and analysed on aligned chainage, the usual
 # night), each with --jobs 2 and --jobs 1. Prints wall time, max RSS and database size.
 #   tools/bench/night.sh [REPEATS]      (default 3)
-# Reads FFTW wisdom as trackwave does (run `trackwave tune-fft` once before).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 cd "$here"
@@ -23,6 +22,10 @@ for k in 0 1 2 3 4 5 6 7 8 9; do
 done
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
+# FFT plans measured for this machine first, as docs/operations.md has it (`trackwave tune-fft`),
+# into the run's own wisdom file (the user's ~/.cache is left alone).
+export TRACKWAVE_FFT_WISDOM="$work/fftw-wisdom"
+build/trackwave tune-fft -q >/dev/null
 # night JOBS INBOX_SOURCE DB: one batch of the ten files into DB; prints "wall_s max_rss_mib".
 night() {
   rm -rf "$work/in" "$work/done" "$work/q"
