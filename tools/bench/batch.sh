@@ -8,7 +8,11 @@
 #   tools/bench/batch.sh [REPEATS]      (default 5)
 # On a machine shared with other work, TRACKWAVE_BENCH_RT=1 (as root) runs every measured process
 # under round-robin real-time priority (chrt -r 50, 3 ms slices), so that other processes'
-# builds do not take its cores: wall times then come close to those of an idle machine.
+# builds do not take its cores: wall times then come close to those of an idle machine. Two
+# things differ under it: the batch leaves real-time priorities alone, so the files behind the
+# writer's next are not lowered (docs/commands.md, batch --jobs), and real-time threads on both
+# cores hold off the kernel's writeback threads during a commit. The figures that count are
+# those at normal priority on an idle machine.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 cd "$here"
