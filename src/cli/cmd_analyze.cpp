@@ -131,7 +131,7 @@ int RunAnalyze(const std::vector<std::string>& args, Context& ctx) {
       "vehicle", po::value<std::string>(), "vehicle file: score each section by the predicted carbody response")(
       "track", po::value<std::string>()->default_value("rigid"), "rigid, flexible or a track file (time engine)")(
       "engine", po::value<std::string>()->default_value("frf"), "frf (linearised, FFT), time (nonlinear) or auto")(
-      "response-band", po::value<std::string>(), "model input band MIN:MAX [m] (default: the run's range within 1.5-200 m)")(
+      "response-band", po::value<std::string>(), "model input band MIN:MAX [m] for every output (default: the run's range within 1.5-200 m; the wheel-rail outputs from 3 m)")(
       "travel", po::value<std::string>(), "direction the scored trains run: increasing or decreasing (default: the run's)")(
       "allowable-ms2", po::value<double>()->default_value(1.0), "allowable vertical carbody acceleration [m/s^2]")(
       "allowable-lateral-ms2", po::value<double>()->default_value(0.6), "allowable lateral carbody acceleration [m/s^2]")(
@@ -219,7 +219,9 @@ int RunAnalyze(const std::vector<std::string>& args, Context& ctx) {
       }
       const nlohmann::json maxima = ResponseMaximaJson(r);
       rj = {{"engine", r.engine}, {"vehicle", r.vehicle}, {"track", r.track},
-            {"band_m", {r.band.min_wavelength_m, r.band.max_wavelength_m}}, {"travel", ToString(r.travel)},
+            {"band_m", {r.band.min_wavelength_m, r.band.max_wavelength_m}},
+            {"wheel_band_m", {r.wheel_band.min_wavelength_m, r.wheel_band.max_wavelength_m}},
+            {"travel", ToString(r.travel)},
             {"lead_in_m", r.lead_in_m}, {"settle_m", r.settle_m}, {"sections_by_status", by_status},
             {"sections_with_wheel_lift", lifted},
             {"max_acc_z_ms2", maxima["max_acc_z_ms2"].is_null() ? nlohmann::json(0.0) : maxima["max_acc_z_ms2"]["value"]},
@@ -243,9 +245,11 @@ int RunAnalyze(const std::vector<std::string>& args, Context& ctx) {
         const auto& r = *o.response;
         int scored = 0;
         for (const auto& s : r.sections) scored += s.status == "scored";
-        ctx.out << fmt::format("run {}: response of {} ({} engine, {} track, {} band, travel {}): {} of {} sections "
-                               "scored, {} findings (allowable {:.2f} / {:.2f} m/s2); `trackwave sections` lists them\n",
-                               o.run_id, r.vehicle, r.engine, r.track, r.band.Label(), ToString(r.travel), scored,
+        ctx.out << fmt::format("run {}: response of {} ({} engine, {} track, {} band, wheel-rail outputs {}, travel {}): "
+                               "{} of {} sections scored, {} findings (allowable {:.2f} / {:.2f} m/s2); `trackwave "
+                               "sections` lists them\n",
+                               o.run_id, r.vehicle, r.engine, r.track, r.band.Label(), r.wheel_band.Label(),
+                               ToString(r.travel), scored,
                                r.sections.size(), r.findings.size(), r.allowable_z_ms2, r.allowable_y_ms2);
         for (const auto& f : r.findings) ctx.out << FindingLine(f) << "\n";
         for (const auto& w : r.warnings) ctx.out << "  warning: " << w << "\n";

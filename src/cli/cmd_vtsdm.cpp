@@ -249,6 +249,7 @@ nlohmann::json MeasuredJson(const response::MeasuredSimulation& m, const std::ve
           {"message", message},
           {"warnings", warnings},
           {"band_m", {m.band.min_wavelength_m, m.band.max_wavelength_m}},
+          {"wheel_band_m", {m.wheel_band.min_wavelength_m, m.wheel_band.max_wavelength_m}},
           {"travel", ToString(m.travel)},
           {"max_carbody_acc_ms2", value(az)},
           {"max_carbody_acc_y_ms2", value(ay)},
@@ -313,7 +314,7 @@ int RunSimulate(const std::vector<std::string>& args, Context& ctx) {
       "input", po::value<std::string>(), "measured irregularity file (read with --profile / --profile-file)")(
       "run", po::value<long long>(), "stored run id (with --db)")("db", po::value<std::string>(), "database (with --run)")(
       "response-band", po::value<std::string>(),
-      "measured input: band MIN:MAX [m] of the model input (default: the run's range within 1.5-200 m)")(
+      "measured input: band MIN:MAX [m] of the model input, every output (default: the run's range within 1.5-200 m; the wheel-rail outputs from 3 m)")(
       "travel", po::value<std::string>(), "measured input: direction the train runs, increasing or decreasing (default: the run's)")(
       "dt-ms", po::value<double>()->default_value(1.0), "time step [ms]")(
       "out", po::value<std::string>(),
@@ -416,6 +417,7 @@ int RunSimulate(const std::vector<std::string>& args, Context& ctx) {
       message += fmt::format("{}{} of {} segments did not converge", message.empty() ? "" : "; ", not_converged,
                              m.segments.size());
     input["band_m"] = {m.band.min_wavelength_m, m.band.max_wavelength_m};
+    input["wheel_band_m"] = {m.wheel_band.min_wavelength_m, m.wheel_band.max_wavelength_m};
     input["filter"] = "zero-phase Butterworth magnitude, order 4 (as filter); masked samples bridged linearly";
     input["between_samples"] = "natural cubic spline (C2)";
     input["travel"] = ToString(m.travel);
@@ -430,10 +432,12 @@ int RunSimulate(const std::vector<std::string>& args, Context& ctx) {
     if (format == "json") {
       ctx.out << j.dump(2) << "\n";
     } else {
-      ctx.out << fmt::format("{} at {:g} km/h on {} track over {} ({:g}-{:g} m band, travel {}; excluded: lead-in "
-                             "and lead-out {:g} m, {:.0f} m after the lead-in for the {} to build up): status {}\n",
+      ctx.out << fmt::format("{} at {:g} km/h on {} track over {} ({:g}-{:g} m band, wheel-rail outputs {:g}-{:g} m, "
+                             "travel {}; excluded: lead-in and lead-out {:g} m, {:.0f} m after the lead-in for the {} "
+                             "to build up): status {}\n",
                              vehicle.params.name, speed_kmh, track_label, source, m.band.min_wavelength_m,
-                             m.band.max_wavelength_m, ToString(m.travel), m.segments.front().lead_in_m,
+                             m.band.max_wavelength_m, m.wheel_band.min_wavelength_m, m.wheel_band.max_wavelength_m,
+                             ToString(m.travel), m.segments.front().lead_in_m,
                              m.segments.front().settle_m, m.settling.mode, status);
       for (const auto& s : m.segments) {
         ctx.out << fmt::format("  segment {} ({:.1f}-{:.1f} m, window {:.1f}-{:.1f} m, {} bridged): ", s.segment_index + 1,

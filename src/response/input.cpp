@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "trackwave/core/error.hpp"
 #include "trackwave/core/units.hpp"
@@ -68,11 +69,41 @@ dsp::Band DefaultResponseBand(const TrackRecord& record) {
   return dsp::Band::Range(lo, hi);
 }
 
+dsp::Band DefaultWheelBand(const dsp::Band& response_band) {
+  if (!(response_band.max_wavelength_m > kDefaultWheelMinWavelengthM) ||
+      response_band.min_wavelength_m >= kDefaultWheelMinWavelengthM)
+    return response_band;
+  dsp::Band b = dsp::Band::Range(kDefaultWheelMinWavelengthM, response_band.max_wavelength_m);
+  b.response = response_band.response;
+  return b;
+}
+
+void TakeWheelOutputs(vtsdm::ResponseSeries& carbody, vtsdm::ResponseSeries&& wheel) {
+  carbody.unloading_ratio = std::move(wheel.unloading_ratio);
+  carbody.q_over_p = std::move(wheel.q_over_p);
+  carbody.min_wheel_load_n = std::move(wheel.min_wheel_load_n);
+  carbody.rail_deflection_m = std::move(wheel.rail_deflection_m);
+  carbody.wheel_lift_s = std::move(wheel.wheel_lift_s);
+  carbody.steps += wheel.steps;
+  carbody.not_converged_steps += wheel.not_converged_steps;
+  if (carbody.status == "ok" && wheel.status != "ok") {
+    carbody.status = wheel.status;
+    carbody.message = "wheel-rail band run: " + wheel.message;
+  }
+}
+
 PreparedInput PrepareInput(const TrackRecord& record, const InputOptions& options) {
   PreparedInput out;
   out.band = options.band ? *options.band : DefaultResponseBand(record);
   if (!(out.band.min_wavelength_m > 0 && out.band.max_wavelength_m > out.band.min_wavelength_m))
     throw ConfigError(fmt::format("response band {}: expected 0 < min < max", out.band.Label()));
+  // The user's band wins for every output; by default the wheel-rail outputs start at 3 m.
+  out.wheel_band = options.wheel_band ? *options.wheel_band : options.band ? out.band : DefaultWheelBand(out.band);
+  if (!(out.wheel_band.min_wavelength_m > 0 && out.wheel_band.max_wavelength_m > out.wheel_band.min_wavelength_m))
+    throw ConfigError(fmt::format("wheel-rail band {}: expected 0 < min < max", out.wheel_band.Label()));
+  const bool separate = out.wheel_band.min_wavelength_m != out.band.min_wavelength_m ||
+                        out.wheel_band.max_wavelength_m != out.band.max_wavelength_m ||
+                        out.wheel_band.response != out.band.response;
   out.travel = options.travel ? *options.travel : record.travel_direction;
   const double lead_in = options.lead_in_m ? *options.lead_in_m : out.band.max_wavelength_m;
   if (!(lead_in >= 0)) throw ConfigError(fmt::format("lead-in {} m: expected >= 0", lead_in));
@@ -90,10 +121,11 @@ PreparedInput PrepareInput(const TrackRecord& record, const InputOptions& option
   if (!out.has_lateral) out.warnings.push_back("no alignment recorded: lateral response not computed");
   else if (!(has_al && has_ar))
     out.warnings.push_back(fmt::format("only {} recorded: used as the track centreline", has_al ? "al_left" : "al_right"));
-  if (out.band.min_wavelength_m < 2 * record.segments.front().spacing_m)
-    throw ConfigError(fmt::format("response band {}: the run's {:g} m spacing carries wavelengths down to {:g} m only",
-                                  out.band.Label(), record.segments.front().spacing_m,
-                                  2 * record.segments.front().spacing_m));
+  for (const dsp::Band* b : {&out.band, &out.wheel_band})
+    if (b->min_wavelength_m < 2 * record.segments.front().spacing_m)
+      throw ConfigError(fmt::format("{} band {}: the run's {:g} m spacing carries wavelengths down to {:g} m only",
+                                    b == &out.band ? "response" : "wheel-rail", b->Label(),
+                                    record.segments.front().spacing_m, 2 * record.segments.front().spacing_m));
 
   const bool reverse = out.travel == TravelDirection::kDecreasing;
   for (std::size_t si = 0; si < record.segments.size(); ++si) {
@@ -114,57 +146,73 @@ PreparedInput PrepareInput(const TrackRecord& record, const InputOptions& option
     ps.lead_in_m = lead_in;
     ps.settle_m = options.settle_m;
     ps.bridged.assign(n, 0);
-    auto filtered = [&](Channel c) {
-      return dsp::BandpassZeroPhase(Bridge(seg.channels.at(c), ps.bridged), seg.spacing_m, out.band, options.filter_order);
-    };
-    std::vector<double> left, right, lateral;
-    if (has_l) left = filtered(Channel::kLlLeft);
-    if (has_r) right = filtered(Channel::kLlRight);
-    if (!(has_l && has_r)) {
-      std::vector<double> cl;
-      if (has_cl) cl = filtered(Channel::kCrossLevel);
-      std::vector<double>& missing = has_l ? right : left;
-      const std::vector<double>& known = has_l ? left : right;
-      missing = known;
-      if (has_cl)
-        for (std::size_t i = 0; i < n; ++i) missing[i] = has_l ? known[i] - cl[i] : known[i] + cl[i];
+    // The channels bridged once (marking ps.bridged), then filtered to each band.
+    std::map<Channel, std::vector<double>> bridged;
+    for (Channel c : {Channel::kLlLeft, Channel::kLlRight, Channel::kCrossLevel, Channel::kAlLeft, Channel::kAlRight}) {
+      const bool used = c == Channel::kLlLeft ? has_l : c == Channel::kLlRight ? has_r
+                        : c == Channel::kCrossLevel ? has_cl && !(has_l && has_r)
+                        : c == Channel::kAlLeft ? has_al : has_ar;
+      if (used) bridged[c] = Bridge(seg.channels.at(c), ps.bridged);
     }
-    if (out.has_lateral) {
-      std::vector<double> al = has_al ? filtered(Channel::kAlLeft) : std::vector<double>{};
-      std::vector<double> ar = has_ar ? filtered(Channel::kAlRight) : std::vector<double>{};
-      lateral.resize(n);
-      for (std::size_t i = 0; i < n; ++i)
-        lateral[i] = has_al && has_ar ? 0.5 * (al[i] + ar[i]) : has_al ? al[i] : ar[i];
-    }
-    // Raised-cosine taper in and out.
     const double h = seg.spacing_m;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double from_end = std::min(static_cast<double>(i), static_cast<double>(n - 1 - i)) * h;
-      if (from_end >= lead_in) continue;
-      const double w = 0.5 * (1 - std::cos(units::kPi * from_end / lead_in));
-      left[i] *= w;
-      right[i] *= w;
-      if (!lateral.empty()) lateral[i] *= w;
-    }
-    ps.input.spacing_m = h;
+    // The model input in one band: filtered, tapered in and out, in the travel frame.
+    auto make_input = [&](const dsp::Band& band) {
+      auto filtered = [&](Channel c) { return dsp::BandpassZeroPhase(bridged.at(c), h, band, options.filter_order); };
+      std::vector<double> left, right, lateral;
+      if (has_l) left = filtered(Channel::kLlLeft);
+      if (has_r) right = filtered(Channel::kLlRight);
+      if (!(has_l && has_r)) {
+        std::vector<double> cl;
+        if (has_cl) cl = filtered(Channel::kCrossLevel);
+        std::vector<double>& missing = has_l ? right : left;
+        const std::vector<double>& known = has_l ? left : right;
+        missing = known;
+        if (has_cl)
+          for (std::size_t i = 0; i < n; ++i) missing[i] = has_l ? known[i] - cl[i] : known[i] + cl[i];
+      }
+      if (out.has_lateral) {
+        std::vector<double> al = has_al ? filtered(Channel::kAlLeft) : std::vector<double>{};
+        std::vector<double> ar = has_ar ? filtered(Channel::kAlRight) : std::vector<double>{};
+        lateral.resize(n);
+        for (std::size_t i = 0; i < n; ++i)
+          lateral[i] = has_al && has_ar ? 0.5 * (al[i] + ar[i]) : has_al ? al[i] : ar[i];
+      }
+      // Raised-cosine taper in and out.
+      for (std::size_t i = 0; i < n; ++i) {
+        const double from_end = std::min(static_cast<double>(i), static_cast<double>(n - 1 - i)) * h;
+        if (from_end >= lead_in) continue;
+        const double w = 0.5 * (1 - std::cos(units::kPi * from_end / lead_in));
+        left[i] *= w;
+        right[i] *= w;
+        if (!lateral.empty()) lateral[i] *= w;
+      }
+      vtsdm::RailInput in;
+      in.spacing_m = h;
+      if (reverse) {
+        // The vehicle's left is the track's right; its +y is the track's -y.
+        std::reverse(left.begin(), left.end());
+        std::reverse(right.begin(), right.end());
+        std::reverse(lateral.begin(), lateral.end());
+        for (auto& v : lateral) v = -v;
+        in.left_m = std::move(right);
+        in.right_m = std::move(left);
+      } else {
+        in.left_m = std::move(left);
+        in.right_m = std::move(right);
+      }
+      in.lateral_m = std::move(lateral);
+      return in;
+    };
+    ps.input = make_input(out.band);
+    if (separate) ps.wheel_input = make_input(out.wheel_band);
     if (reverse) {
-      // The vehicle's left is the track's right; its +y is the track's -y.
-      std::reverse(left.begin(), left.end());
-      std::reverse(right.begin(), right.end());
-      std::reverse(lateral.begin(), lateral.end());
-      for (auto& v : lateral) v = -v;
       std::reverse(ps.bridged.begin(), ps.bridged.end());
-      ps.input.left_m = std::move(right);
-      ps.input.right_m = std::move(left);
       ps.first_chainage_m = seg.end_chainage_m();
       ps.direction = -1;
     } else {
-      ps.input.left_m = std::move(left);
-      ps.input.right_m = std::move(right);
       ps.first_chainage_m = seg.start_chainage_m;
       ps.direction = 1;
     }
-    ps.input.lateral_m = std::move(lateral);
     out.segments.push_back(std::move(ps));
   }
   return out;

@@ -127,6 +127,7 @@ ResponseAnalysis ScoreResponse(const TrackRecord& record, const ResponseOptions&
   input.settle_m = settling.time_s * fastest;
   const PreparedInput prepared = PrepareInput(record, input);
   out.band = prepared.band;
+  out.wheel_band = prepared.wheel_band;
   out.travel = prepared.travel;
   out.engine = ToString(options.engine);
   out.vehicle = options.vehicle_name;
@@ -161,9 +162,13 @@ ResponseAnalysis ScoreResponse(const TrackRecord& record, const ResponseOptions&
     auto key = std::make_pair(v, s);
     auto it = series.find(key);
     if (it != series.end()) return it->second;
-    const auto& in = prepared.segments[s].input;
-    vtsdm::ResponseSeries r = options.engine == Engine::kTime ? vtsdm::SimulateTrackInput(options.vehicle, in, time_options(v))
-                                                              : ApplyFrf(linear_at(v), in);
+    const auto& ps = prepared.segments[s];
+    auto run = [&](const vtsdm::RailInput& in) {
+      return options.engine == Engine::kTime ? vtsdm::SimulateTrackInput(options.vehicle, in, time_options(v))
+                                             : ApplyFrf(linear_at(v), in);
+    };
+    vtsdm::ResponseSeries r = run(ps.input);
+    if (ps.separate_wheel_input()) TakeWheelOutputs(r, run(ps.wheel_input));
     return series.emplace(key, std::move(r)).first->second;
   };
 
@@ -361,19 +366,24 @@ ResponseAnalysis ScoreResponse(const TrackRecord& record, const ResponseOptions&
       const auto margin = static_cast<std::size_t>(std::ceil((ps.lead_in_m + settle) / h));
       const std::size_t w0 = best->k0 > margin ? best->k0 - margin : 0;
       const std::size_t w1 = std::min(ps.input.size(), best->k1 + margin);
-      vtsdm::RailInput win;
-      win.spacing_m = h;
-      auto cut = [&](const std::vector<double>& x) {
-        return x.empty() ? x : std::vector<double>(x.begin() + static_cast<long>(w0), x.begin() + static_cast<long>(w1));
+      auto window_of = [&](const vtsdm::RailInput& in) {
+        vtsdm::RailInput win;
+        win.spacing_m = h;
+        auto cut = [&](const std::vector<double>& x) {
+          return x.empty() ? x : std::vector<double>(x.begin() + static_cast<long>(w0), x.begin() + static_cast<long>(w1));
+        };
+        win.left_m = cut(in.left_m);
+        win.right_m = cut(in.right_m);
+        win.lateral_m = cut(in.lateral_m);
+        const auto taper = static_cast<std::size_t>(std::ceil(ps.lead_in_m / h));
+        const std::size_t rise = w0 > 0 ? 1 : 0, fall = w1 < ps.input.size() ? 1 : 0;
+        for (auto* x : {&win.left_m, &win.right_m, &win.lateral_m})
+          if (!x->empty()) TaperWindow(*x, rise, fall, taper);
+        return win;
       };
-      win.left_m = cut(ps.input.left_m);
-      win.right_m = cut(ps.input.right_m);
-      win.lateral_m = cut(ps.input.lateral_m);
-      const auto taper = static_cast<std::size_t>(std::ceil(ps.lead_in_m / h));
-      const std::size_t rise = w0 > 0 ? 1 : 0, fall = w1 < ps.input.size() ? 1 : 0;
-      for (auto* x : {&win.left_m, &win.right_m, &win.lateral_m})
-        if (!x->empty()) TaperWindow(*x, rise, fall, taper);
-      const auto t = vtsdm::SimulateTrackInput(options.vehicle, win, time_options(sr.speed_ms));
+      auto t = vtsdm::SimulateTrackInput(options.vehicle, window_of(ps.input), time_options(sr.speed_ms));
+      if (ps.separate_wheel_input())
+        TakeWheelOutputs(t, vtsdm::SimulateTrackInput(options.vehicle, window_of(ps.wheel_input), time_options(sr.speed_ms)));
       sr.frf_max_acc_z_ms2 = sr.max_acc_z_ms2[0];
       sr.engine = "time";
       if (t.status != "ok") {

@@ -43,6 +43,7 @@ MeasuredSimulation SimulateRecord(const vtsdm::VehicleParameters& vehicle, const
                                  prepared.warnings.empty() ? "the run has no segments" : prepared.warnings.back()));
   MeasuredSimulation out;
   out.band = prepared.band;
+  out.wheel_band = prepared.wheel_band;
   out.travel = prepared.travel;
   out.has_lateral = prepared.has_lateral;
   out.warnings = prepared.warnings;
@@ -75,6 +76,7 @@ MeasuredSimulation SimulateRecord(const vtsdm::VehicleParameters& vehicle, const
     }
     s.bridged = ps.bridged;
     s.series = vtsdm::SimulateTrackInput(vehicle, ps.input, o);
+    if (ps.separate_wheel_input()) TakeWheelOutputs(s.series, vtsdm::SimulateTrackInput(vehicle, ps.wheel_input, o));
     s.status = s.series.status;
     s.message = s.series.message;
     s.steps = s.series.steps;

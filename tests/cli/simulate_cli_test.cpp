@@ -267,7 +267,9 @@ TEST_F(SimulateCli, AWheelThatLiftsIsReportedAndQOverPStaysANumber) {
   // resonance unloads it 0.96-1.0 on the dip alone). Before, the section read ok with
   // max_q_over_p null (Q / 0); now Q/P is over the wheels in contact and the lift is reported.
   // 105.8-108.7 km of it (the dip 1.5 km after the start, past the lead-in and settling), to
-  // keep the test short.
+  // keep the test short. Through the 1.5 m band edge, given explicitly: the dip's entry excites
+  // the P2 resonance at 2.2 m, below the default wheel-rail band's 3 m edge, through which the
+  // wheels unload 0.82 and none lifts (docs/model.md "Wheel-rail outputs").
   const auto cut = (dir_ / "dip.csv").string();
   {
     std::ifstream in(fs::path(TRACKWAVE_SOURCE_DIR) / "sample_data/line_a_up.csv");
@@ -280,7 +282,7 @@ TEST_F(SimulateCli, AWheelThatLiftsIsReportedAndQOverPStaysANumber) {
     }
   }
   const std::string sim = "simulate --vehicle sample_data/vehicles/crh380.toml --speed 350 --track flexible "
-                          "--format json --input " + cut;
+                          "--response-band 1.5:200 --format json --input " + cut;
   auto r = Run(sim);
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
@@ -300,7 +302,7 @@ TEST_F(SimulateCli, AWheelThatLiftsIsReportedAndQOverPStaysANumber) {
   const auto db = (dir_ / "t.db").string();
   ASSERT_EQ(Run("ingest " + cut + " --db " + db).status, 0);
   r = Run("analyze --db " + db + " --run 1 --vehicle sample_data/vehicles/crh380.toml --track flexible --engine time "
-          "--line-speed-kmh 350 --format json");
+          "--response-band 1.5:200 --line-speed-kmh 350 --format json");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto a = nlohmann::json::parse(r.out)["runs"][0];
   EXPECT_EQ(a["response"]["sections_with_wheel_lift"], 1);

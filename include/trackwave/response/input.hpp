@@ -7,7 +7,9 @@
 ///    level channel is derived from the other and the cross level (cross level = left - right).
 ///  - band: the same zero-phase Butterworth-magnitude band-pass as `filter` (dsp/bandpass.hpp,
 ///    order 4), masked samples bridged the way the filter bridges them (linearly between the
-///    neighbouring valid samples, held at the ends); the samples bridged are marked.
+///    neighbouring valid samples, held at the ends); the samples bridged are marked. The
+///    wheel-rail outputs get their own input, filtered to the wheel-rail band (by default the
+///    response band from 3 m, kDefaultWheelMinWavelengthM), the carbody outputs this one.
 ///  - each segment on its own, in the direction the scored trains run: against the chainage,
 ///    the samples are reversed, left and right swap and the alignment changes sign (the
 ///    vehicle's left is the track's right).
@@ -32,8 +34,21 @@ namespace trackwave::response {
 inline constexpr double kDefaultMinWavelengthM = 1.5;
 inline constexpr double kDefaultMaxWavelengthM = 200.0;
 
+/// The default lower band edge of the wheel-rail outputs (wheel load, unloading ratio, Q/P,
+/// wheel lift, rail deflection): 3 m, where EN 13848-1's D1 range, the shortest wavelengths
+/// track geometry inspection is specified and validated for, starts. Below it a recording car's
+/// longitudinal level is its measurement noise floor rather than the track (0.1 mm rms of
+/// white noise at 0.25 m is 5e-3 mm^2/(1/m), 3.3 times the TB/T 3352 level spectrum at 1.5 m
+/// and 0.29 times it at 3 m), and the wheel-rail force, which weights the input by the
+/// frequency squared, would be that noise (docs/model.md "Wheel-rail outputs"). The carbody
+/// outputs keep the response band: they hardly see these wavelengths and must not change.
+inline constexpr double kDefaultWheelMinWavelengthM = 3.0;
+
 struct InputOptions {
   std::optional<dsp::Band> band;             ///< default: DefaultResponseBand(record)
+  /// The band of the wheel-rail outputs; default: `band` if given (the user's band wins), else
+  /// DefaultWheelBand(DefaultResponseBand(record)).
+  std::optional<dsp::Band> wheel_band;
   std::optional<TravelDirection> travel;     ///< default: the record's own direction
   std::optional<double> lead_in_m;           ///< default: the band's longest wavelength
   int filter_order = 4;                      ///< as `filter`
@@ -62,14 +77,19 @@ struct PreparedSegment {
   double direction = 1;              ///< +1: travel with the chainage, -1: against it
   double lead_in_m = 0;              ///< taper length at each end
   double settle_m = 0;               ///< not scored after the lead-in either (InputOptions::settle_m)
-  vtsdm::RailInput input;            ///< in the travel frame
+  vtsdm::RailInput input;            ///< in the travel frame, in the response band
+  /// The same in the wheel-rail band; empty when that band is the response band (then the
+  /// wheel-rail outputs come from `input` too).
+  vtsdm::RailInput wheel_input;
+  bool separate_wheel_input() const { return !wheel_input.left_m.empty(); }
   std::vector<unsigned char> bridged;  ///< 1 where a masked sample was bridged (any input channel)
   double ChainageAt(double u_m) const { return first_chainage_m + direction * u_m; }
   double length_m() const { return input.spacing_m * static_cast<double>(input.size() - 1); }
 };
 
 struct PreparedInput {
-  dsp::Band band;
+  dsp::Band band;        ///< the response band: the carbody outputs
+  dsp::Band wheel_band;  ///< the wheel-rail outputs
   TravelDirection travel = TravelDirection::kIncreasing;
   bool has_lateral = false;
   std::vector<PreparedSegment> segments;
@@ -79,6 +99,16 @@ struct PreparedInput {
 /// The run's resolvable range (max(2 spacing, metadata wavelength_min_m) to min(longest
 /// segment, metadata wavelength_max_m)) intersected with 1.5-200 m. Throws InputError when empty.
 dsp::Band DefaultResponseBand(const TrackRecord& record);
+
+/// The default wheel-rail band for a response band: its lower edge raised to
+/// kDefaultWheelMinWavelengthM (the response band itself when its upper edge is not above that).
+dsp::Band DefaultWheelBand(const dsp::Band& response_band);
+
+/// The wheel-rail outputs (unloading ratio, Q/P, minimum wheel load, rail deflection, wheel
+/// lift) of `wheel`, the engine's run over PreparedSegment::wheel_input, into `carbody`, its run
+/// over the response band's input, whose carbody accelerations stay. A run that did not complete
+/// makes the result's status its own (the carbody run's first).
+void TakeWheelOutputs(vtsdm::ResponseSeries& carbody, vtsdm::ResponseSeries&& wheel);
 
 /// Throws InputError when the record has no longitudinal level, ConfigError on a bad band.
 PreparedInput PrepareInput(const TrackRecord& record, const InputOptions& options = {});

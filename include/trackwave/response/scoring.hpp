@@ -86,7 +86,8 @@ struct SegmentSeries {
 };
 
 struct ResponseAnalysis {
-  dsp::Band band;
+  dsp::Band band;        ///< the response band: the carbody outputs
+  dsp::Band wheel_band;  ///< the wheel-rail outputs (PreparedInput::wheel_band)
   TravelDirection travel = TravelDirection::kIncreasing;
   std::string engine, vehicle, track;
   double lead_in_m = 0;                    ///< taper at each segment end

@@ -49,7 +49,8 @@ struct SegmentRun {
 };
 
 struct MeasuredSimulation {
-  dsp::Band band;
+  dsp::Band band;        ///< the response band: the carbody outputs
+  dsp::Band wheel_band;  ///< the wheel-rail outputs (PreparedInput::wheel_band)
   TravelDirection travel = TravelDirection::kIncreasing;
   bool has_lateral = false;
   std::vector<SegmentRun> segments;
