@@ -206,7 +206,7 @@ PreparedInput PrepareInput(const TrackRecord& record, const InputOptions& option
     ps.input = make_input(out.band);
     if (separate) ps.wheel_input = make_input(out.wheel_band);
     if (reverse) {
-      std::reverse(ps.bridged.begin(), ps.bridged.end());
+      ps.bridged = std::vector<unsigned char>(ps.bridged.rbegin(), ps.bridged.rend());
       ps.first_chainage_m = seg.end_chainage_m();
       ps.direction = -1;
     } else {
