@@ -61,7 +61,10 @@ response::ResponseAnalysis ScoreRunResponse(const TrackRecord& record, const Res
 
 long long StoreRunResponse(store::Database& db, long long analysis_id, long long run_id,
                            const response::ResponseAnalysis& result, const ResponsePlan& plan) {
-  return db.StoreResponse(analysis_id, run_id, result, plan.vehicle_sha256, plan.config_json);
+  // The wheel-rail band as run (docs/model.md "Wheel-rail outputs"), beside the request.
+  nlohmann::json config = nlohmann::json::parse(plan.config_json);
+  config["wheel_band_m"] = {result.wheel_band.min_wavelength_m, result.wheel_band.max_wavelength_m};
+  return db.StoreResponse(analysis_id, run_id, result, plan.vehicle_sha256, config.dump());
 }
 
 std::vector<RunScore> ScoreRuns(store::Database& db, const std::vector<long long>& run_ids, const AnalysisPlan& plan,

@@ -62,11 +62,18 @@ int RunSections(const std::vector<std::string>& args, Context& ctx) {
       r.response = &s;
     }
 
+  // The wheel-rail outputs' band, stored with the analysis since it has one (null before).
+  nlohmann::json wheel_band;
+  if (response) {
+    const auto config = nlohmann::json::parse(response->config_json, nullptr, /*allow_exceptions=*/false);
+    if (config.is_object() && config.contains("wheel_band_m")) wheel_band = config["wheel_band_m"];
+  }
   auto response_json = [&](const response::SectionResponse& s) {
     const bool ok = s.status == "scored";
     auto v = [&](double x) { return ok ? Num(x) : nlohmann::json(); };
     return nlohmann::json{{"engine", s.engine},
                           {"band_m", {response->band_min_m, response->band_max_m}},
+                          {"wheel_band_m", wheel_band},
                           {"vehicle", response->vehicle},
                           {"status", s.status},
                           {"reason", s.reason},
@@ -131,9 +138,14 @@ int RunSections(const std::vector<std::string>& args, Context& ctx) {
                "max_acc_y_ms2,sperling_wz_z,sperling_wz_y,max_unloading_ratio,measured_max_acc_z_ms2,severity,measured_corr_z\n";
   else {
     if (response)
-      ctx.out << fmt::format("run {}: response of {} ({} engine, {} track, band {:g}-{:g} m, travel {}, lead-in {:g} m)\n",
+      ctx.out << fmt::format("run {}: response of {} ({} engine, {} track, band {:g}-{:g} m{}, travel {}, lead-in {:g} m)\n",
                              run_id, response->vehicle, response->engine, response->track, response->band_min_m,
-                             response->band_max_m, response->travel_direction, response->lead_in_m);
+                             response->band_max_m,
+                             wheel_band.is_array() && wheel_band.size() == 2
+                                 ? fmt::format(", wheel-rail outputs {:g}-{:g} m", wheel_band[0].get<double>(),
+                                               wheel_band[1].get<double>())
+                                 : std::string(),
+                             response->travel_direction, response->lead_in_m);
     ctx.out << fmt::format("{:>10} {:>10} {:>6} {:>5} {:>13} {:>7} {:>11} {:>7} {:>6} {:>6} {:>6} {:>8}", "from_m", "to_m",
                            "km/h", "valid", "status", "az_m/s2", "at_m", "ay_m/s2", "Wz_z", "Wz_y", "unload", "severity");
     // The run's measured carbody acceleration beside the predicted one (the paper's 3.3 check).
