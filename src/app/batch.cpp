@@ -387,9 +387,10 @@ class Pipeline {
     RunAtRank(index, [&] {
       read = Guard(c, [&] {
         PreparedRun prepared = PrepareRun(path, ProfileFor(path), {}, {}, static_cast<unsigned>(cores_));
-        // With several files in flight the single writer is the bottleneck: encode the sample
-        // blobs here. With one, the writer encodes while this worker analyses.
-        if (jobs_ > 1) prepared.encoded = store::EncodeRecord(prepared.record);
+        // A file behind the writer's next: the writer will be busy, so the sample blobs are
+        // encoded here. The writer's next file: the writer, idle until it comes, encodes them
+        // while this worker analyses.
+        if (jobs_ > 1 && Behind(index)) prepared.encoded = store::EncodeRecord(prepared.record);
         run = std::make_shared<const PreparedRun>(std::move(prepared));
         trace::Mark("file read");
         c.sha256 = run->provenance.source_sha256;
