@@ -59,13 +59,15 @@ struct Computed {
   std::exception_ptr fatal;      ///< anything else: stops the batch
 };
 
-// A run's line and track, as the store keeps them (empty when the run has no line name: it has
-// no reference to align to).
-std::string TrackKey(const std::map<std::string, std::string>& metadata) {
-  const auto line = metadata.find("line");
-  if (line == metadata.end() || line->second.empty()) return {};
-  const auto track = metadata.find("track");
-  return line->second + '\n' + (track == metadata.end() ? std::string() : track->second);
+// A run's line and track, as the store keeps them from its metadata.
+std::pair<std::string, std::string> LineAndTrack(const std::map<std::string, std::string>& metadata) {
+  const auto line = metadata.find("line"), track = metadata.find("track");
+  return {line == metadata.end() ? std::string() : line->second,
+          track == metadata.end() ? std::string() : track->second};
+}
+// One key per line and track; empty when the run has no line name (it has no reference).
+std::string TrackKey(const std::string& line, const std::string& track) {
+  return line.empty() ? std::string() : line + '\n' + track;
 }
 
 bool IsFileError(const std::exception& e) {
@@ -432,13 +434,12 @@ class Pipeline {
       // A run of a track with a stored run is aligned here, against the earliest of them (read
       // on a connection of this worker's own), and analysed on aligned chainage.
       std::optional<TrackRecord> aligned;
-      const std::string key = TrackKey(run->record.metadata);
+      const auto [line, track] = LineAndTrack(run->record.metadata);
+      const std::string key = TrackKey(line, track);
       if (!key.empty() && tracks_with_runs_.count(key)) {
         try {
           const store::Database reader(db_path_, store::OpenMode::kReadOnly);
-          const auto& m = run->record.metadata;
-          const auto track = m.find("track");
-          c.reference = EarliestRunOfTrack(reader, m.at("line"), track == m.end() ? std::string() : track->second);
+          c.reference = EarliestRunOfTrack(reader, line, track);
           c.reference_looked_up = true;
           if (c.reference) {
             const TrackRecord reference = LoadAlignedRecord(reader, *c.reference);
@@ -594,7 +595,7 @@ BatchSummary ProcessInbox(store::Database& db, const BatchOptions& options, Inbo
   const auto hashes = db.RunHashes();
   std::unordered_set<std::string> tracks_with_runs;
   for (const auto& r : db.ListRuns())
-    if (!r.line.empty()) tracks_with_runs.insert(r.line + '\n' + r.track);
+    if (!r.line.empty()) tracks_with_runs.insert(TrackKey(r.line, r.track));
   pipeline.Begin(options, std::unordered_set<std::string>(hashes.begin(), hashes.end()), std::move(tracks_with_runs),
                  db.path());
   std::optional<Checkpointer> checkpointer;
