@@ -208,7 +208,10 @@ class Checkpointer {
         pending_ = false;
       }
       try {
-        if (!db) db = std::make_unique<store::Database>(path_, store::OpenMode::kExisting);
+        if (!db) {
+          db = std::make_unique<store::Database>(path_, store::OpenMode::kExisting);
+          db->KeepWalFile();  // whichever connection closes last, the log file stays (see ProcessInbox)
+        }
         db->CheckpointWal();
         trace::Mark("checkpointed");
       } catch (const std::exception&) {
@@ -590,6 +593,7 @@ BatchSummary ProcessInbox(store::Database& db, const BatchOptions& options, Inbo
   }
   // A commit must be on disk before its file is moved out of the inbox.
   db.RequireDurableCommits();
+  db.KeepWalFile();
   Pipeline& pipeline = *prefetch.pipeline_;
   const auto& files = pipeline.files();
   const auto hashes = db.RunHashes();
@@ -607,6 +611,7 @@ BatchSummary ProcessInbox(store::Database& db, const BatchOptions& options, Inbo
   BatchSummary summary;
   for (std::size_t k = 0; k < files.size(); ++k) {
     Computed c = pipeline.TakePrepared(k);
+    trace::Mark("read file taken");
     if (c.fatal) std::rethrow_exception(c.fatal);
     BatchFile out;
     out.file = c.path;

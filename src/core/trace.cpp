@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <atomic>
 
 namespace trackwave::trace {
 namespace {
@@ -23,8 +24,12 @@ bool Enabled() { return kEnabled; }
 void Mark(std::string_view what) {
   if (!kEnabled) return;
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - kLoaded).count();
+  // Threads are numbered in the order they first mark (0: usually main), so that the marks of
+  // the steps that run at once can be told apart.
+  static std::atomic<int> threads{0};
+  thread_local const int thread = threads++;
   // One fprintf per mark: stdio locks the stream, so lines from threads do not interleave.
-  std::fprintf(stderr, "trace %9.3f ms  %.*s\n", ms, static_cast<int>(what.size()), what.data());
+  std::fprintf(stderr, "trace %9.3f ms  [%d] %.*s\n", ms, thread, static_cast<int>(what.size()), what.data());
 }
 
 }  // namespace trackwave::trace

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <ctime>
 #include <limits>
+#include <map>
 #include <stdexcept>
 #include <nlohmann/json.hpp>
 
@@ -103,14 +104,15 @@ Database::Database(const std::string& path, OpenMode mode) : path_(path) {
     }
     if (mode == OpenMode::kReadOnly) {
       // Readers never create, migrate or change a database.
-      db_ = std::make_unique<SQLite::Database>(path, SQLite::OPEN_READONLY, BusyTimeoutMs());
+      db_ = std::make_unique<SQLite::Database>(path, SQLite::OPEN_READONLY | SQLite::OPEN_NOMUTEX, BusyTimeoutMs());
       db_->exec("PRAGMA query_only = ON");
       // Reading the schema now reports "not a database" here, not at the first query.
       db_->execAndGet("SELECT count(*) FROM sqlite_master");
       return;
     }
     db_ = std::make_unique<SQLite::Database>(
-        path, mode == OpenMode::kExisting ? SQLite::OPEN_READWRITE : SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE,
+        path, (mode == OpenMode::kExisting ? SQLite::OPEN_READWRITE : SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE) |
+            SQLite::OPEN_NOMUTEX,
         BusyTimeoutMs());
     // SQLite falls back to read-only when the file cannot be written: say so before any write.
     if (sqlite3_db_readonly(db_->getHandle(), "main") == 1)
@@ -140,6 +142,12 @@ Database::~Database() {
 void Database::RequireDurableCommits() { db_->exec("PRAGMA synchronous = FULL"); }
 
 void Database::DisableAutoCheckpoint() { db_->exec("PRAGMA wal_autocheckpoint = 0"); }
+
+void Database::KeepWalFile() {
+  int keep = 1;
+  if (sqlite3_file_control(db_->getHandle(), "main", SQLITE_FCNTL_PERSIST_WAL, &keep) != SQLITE_OK)
+    throw StorageError(fmt::format("{}: cannot keep the write-ahead log file", path_));
+}
 
 bool Database::CheckpointWal() {
   return sqlite3_wal_checkpoint_v2(db_->getHandle(), "main", SQLITE_CHECKPOINT_PASSIVE, nullptr, nullptr) == SQLITE_OK;
@@ -463,10 +471,14 @@ long long Database::StoreAnalysis(long long run_id, const scoring::AnalysisResul
     SQLite::Statement st(*db_, R"(INSERT INTO section_stats (analysis_id, channel, band, min_wavelength_m,
         max_wavelength_m, section_start_m, section_end_m, std_mm, peak_mm, peak_chainage_m, valid_fraction,
         speed_kmh, limit_mm) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?))");
+    std::map<Channel, std::string> channel_names;
     for (const auto& s : result.stats) {
       st.bind(1, static_cast<int64_t>(aid));
-      st.bind(2, std::string(Info(s.channel).name));
-      st.bind(3, s.band);
+      // Bound without copies (SQLITE_STATIC): the strings outlive the step.
+      auto name = channel_names.find(s.channel);
+      if (name == channel_names.end()) name = channel_names.emplace(s.channel, std::string(Info(s.channel).name)).first;
+      st.bindNoCopy(2, name->second);
+      st.bindNoCopy(3, s.band);
       st.bind(4, s.min_wavelength_m);
       st.bind(5, s.max_wavelength_m);
       st.bind(6, s.section_start_m);

@@ -15,3 +15,6 @@ target_compile_definitions(frf_benchmark PRIVATE TRACKWAVE_SOURCE_DIR="${PROJECT
 add_executable(time_engine_benchmark time_engine_benchmark.cpp)
 target_link_libraries(time_engine_benchmark PRIVATE trackwave::params trackwave::dsp benchmark::benchmark)
 target_compile_definitions(time_engine_benchmark PRIVATE TRACKWAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The batch's single writer: sample-blob encoding and storing an analysis (issue 9).
+add_executable(store_benchmark store_benchmark.cpp)
+target_link_libraries(store_benchmark PRIVATE trackwave::store trackwave::scoring benchmark::benchmark)

@@ -172,6 +172,12 @@ class Database {
   /// SQLite's automatic checkpoint (every 1000 pages, 64 MB here) the writer's commit would copy
   /// the log into the database itself, inside the batch's serial path.
   void DisableAutoCheckpoint();
+  /// Keeps the write-ahead log file (the -wal beside the database) when the last connection
+  /// closes, emptied by the closing checkpoint as always, instead of deleting it: the next
+  /// batch overwrites its pages in place. Deleting a log of tens of megabytes costs the batch
+  /// 10-15 ms at its end on an ext4 file system (its blocks are freed, and discarded with
+  /// -o discard). The database file is complete without it once no connection is open.
+  void KeepWalFile();
   /// Copies what the write-ahead log holds into the database as far as readers allow (SQLite's
   /// PASSIVE checkpoint: never waits, never blocks a writer). False if it could not start.
   bool CheckpointWal();
