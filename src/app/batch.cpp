@@ -4,10 +4,6 @@
 
 #include <fcntl.h>
 #include <fmt/format.h>
-#include <pthread.h>
-#include <sched.h>
-#include <sys/resource.h>
-#include <sys/syscall.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -148,26 +144,6 @@ std::optional<compare::ChainageCorrection> AlignToReference(store::Database& db,
   }
 }
 
-// Lowers the calling thread's CPU priority (nice + 10), for the files behind the one the writer
-// takes next: the head file then has the cores whenever it can use them, finishes first and is
-// stored while the files behind it compute in what it leaves idle. Without this, files that
-// start together finish together and the single writer stores them one after another while a
-// core idles. Threads the caller starts inherit the priority (Linux keeps nice per thread), so
-// the step's own parser lanes and analysis threads follow. Under a real-time policy (chrt) the
-// priorities are the user's and are left alone; elsewhere than Linux nice is per process.
-void LowerThisThreadsPriority() {
-#ifdef __linux__
-  int policy = 0;
-  sched_param param{};
-  if (pthread_getschedparam(pthread_self(), &policy, &param) != 0 || (policy != SCHED_OTHER && policy != SCHED_BATCH))
-    return;
-  const auto tid = static_cast<id_t>(::syscall(SYS_gettid));
-  errno = 0;
-  const int nice = ::getpriority(PRIO_PROCESS, tid);
-  if (errno == 0) ::setpriority(PRIO_PROCESS, tid, std::min(19, nice + 10));  // a failure only loses the order
-#endif
-}
-
 }  // namespace
 
 // Copies each committed file's pages from the write-ahead log into the database, on its own
@@ -235,8 +211,8 @@ class Pipeline {
  public:
   Pipeline(const BatchOptions& options, std::vector<std::string> files)
       : profile_(options.profile), profile_map_(options.profile_map), files_(std::move(files)), slots_(files_.size()) {
-    // --jobs N is the number of cores the batch computes on: up to N files at once, each of
-    // whose steps may use all N cores (the head file first, see RunAtRank).
+    // --jobs N is the number of cores the batch computes on: up to N files at once, whose steps
+    // share the N cores (see StepThreads).
     const std::size_t cores = options.jobs > 0 ? static_cast<std::size_t>(options.jobs)
                                                : std::max(1u, std::thread::hardware_concurrency());
     jobs_ = std::max<std::size_t>(1, std::min(cores, files_.size()));
@@ -258,10 +234,7 @@ class Pipeline {
       db_path_ = std::move(db_path);
       known_ = std::move(known);
       tracks_with_runs_ = std::move(tracks_with_runs);
-      if (options.analysis) {
-        plan_ = *options.analysis;
-        plan_->options.threads = static_cast<int>(cores_);
-      }
+      if (options.analysis) plan_ = *options.analysis;  // its threads: StepThreads, per file
       begun_ = true;
     }
     begin_.notify_all();
@@ -334,21 +307,16 @@ class Pipeline {
     return index != taken_;
   }
 
-  // Runs one step of file `index` (reading, or analysing): on this thread when the file is the
-  // writer's next, else on a thread of its own at a lower priority (see
-  // LowerThisThreadsPriority). A priority is never raised again, hence a thread per step: a
-  // file behind when it is read is usually the head when it is analysed.
-  template <typename F>
-  void RunAtRank(std::size_t index, F&& step) {
-    if (serial_ || !Behind(index)) {
-      step();
-      return;
-    }
-    std::thread t([&] {
-      LowerThisThreadsPriority();
-      step();
-    });
-    t.join();
+  // The threads a step of a file (reading, aligning, analysing) may use: the cores
+  // shared among the files the workers are computing or about to start. Two files on two
+  // cores compute one core each, with no threads to wait for one another; a file left alone
+  // (the last of the inbox, or behind a stored one) takes every core for its next step.
+  unsigned StepThreads() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const std::size_t end = std::min(files_.size(), taken_ + jobs_);
+    std::size_t busy = 0;
+    for (std::size_t k = taken_; k < end; ++k) busy += slots_[k].done ? 0 : 1;
+    return static_cast<unsigned>(std::max<std::size_t>(1, cores_ / std::max<std::size_t>(1, busy)));  // busy >= 1: this file
   }
 
   void Publish(std::size_t index, Computed&& c, bool done) {
@@ -389,17 +357,15 @@ class Pipeline {
     c.path = path;
     std::shared_ptr<const PreparedRun> run;
     bool read = false;
-    RunAtRank(index, [&] {
-      read = Guard(c, [&] {
-        PreparedRun prepared = PrepareRun(path, ProfileFor(path), {}, {}, static_cast<unsigned>(cores_));
-        // A file behind the writer's next: the writer will be busy, so the sample blobs are
-        // encoded here. The writer's next file: the writer, idle until it comes, encodes them
-        // while this worker analyses.
-        if (jobs_ > 1 && Behind(index)) prepared.encoded = store::EncodeRecord(prepared.record);
-        run = std::make_shared<const PreparedRun>(std::move(prepared));
-        trace::Mark("file read");
-        c.sha256 = run->provenance.source_sha256;
-      });
+    read = Guard(c, [&] {
+      PreparedRun prepared = PrepareRun(path, ProfileFor(path), {}, {}, StepThreads());
+      // A file behind the writer's next: the writer will be busy, so the sample blobs are
+      // encoded here. The writer's next file: the writer, idle until it comes, encodes them
+      // while this worker analyses.
+      if (jobs_ > 1 && Behind(index)) prepared.encoded = store::EncodeRecord(prepared.record);
+      run = std::make_shared<const PreparedRun>(std::move(prepared));
+      trace::Mark("file read");
+      c.sha256 = run->provenance.source_sha256;
     });
     {
       std::unique_lock<std::mutex> lock(mutex_);
@@ -427,13 +393,9 @@ class Pipeline {
       }
     };
     std::thread psd_thread;
-    if (!serial_) {
-      psd_thread = std::thread([&] {
-        if (Behind(index)) LowerThisThreadsPriority();
-        compute_psds();
-      });
-    }
-    RunAtRank(index, [&] {
+    if (!serial_) psd_thread = std::thread(compute_psds);
+    {
+      const unsigned threads = StepThreads();
       // A run of a track with a stored run is aligned here, against the earliest of them (read
       // on a connection of this worker's own), and analysed on aligned chainage.
       std::optional<TrackRecord> aligned;
@@ -448,7 +410,7 @@ class Pipeline {
             const TrackRecord reference = LoadAlignedRecord(reader, *c.reference);
             try {
               compare::AlignmentOptions align;
-              align.threads = static_cast<unsigned>(cores_);
+              align.threads = threads;
               c.alignment = compare::AlignRuns(run->record, reference, align);
             } catch (const std::exception& e) {
               if (!IsFileError(e)) throw;
@@ -466,10 +428,14 @@ class Pipeline {
       }
       const TrackRecord& record = aligned ? *aligned : run->record;
       Guard(c, [&] {
-        if (plan_) c.analysis = AnalyseRecord(record, *plan_);
+        if (plan_) {
+          AnalysisPlan plan = *plan_;
+          plan.options.threads = static_cast<int>(threads);
+          c.analysis = AnalyseRecord(record, plan);
+        }
         if (plan_ && options_->response) c.response = ScoreRunResponse(record, *options_->response);
       });
-    });
+    }
     trace::Mark("analysis done");
     if (psd_thread.joinable()) psd_thread.join();
     else compute_psds();
@@ -515,7 +481,7 @@ class Pipeline {
   std::string db_path_;
   bool begun_ = false;
   std::condition_variable begin_;
-  std::size_t jobs_ = 1, cores_ = 1;  // files in flight; cores each step of a file may use
+  std::size_t jobs_ = 1, cores_ = 1;  // files in flight at most; cores they share
   bool serial_ = false;  ///< --jobs 1: everything on one core, one step after the other
   std::mutex mutex_;
   std::condition_variable ready_, space_;

@@ -15,6 +15,7 @@
 #include <ctime>
 #include <limits>
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include <nlohmann/json.hpp>
 
@@ -468,27 +469,45 @@ long long Database::StoreAnalysis(long long run_id, const scoring::AnalysisResul
     ins.bind(11, labels.filter_response);
     ins.exec();
     const long long aid = db_->getLastInsertRowid();
-    SQLite::Statement st(*db_, R"(INSERT INTO section_stats (analysis_id, channel, band, min_wavelength_m,
+    // Many rows per statement: a 100 km run has thousands of rows, and one statement step per
+    // row cost the batch's single writer more than the rows themselves (store_benchmark).
+    constexpr std::size_t kRowsPerInsert = 64;
+    constexpr int kColumns = 13;
+    auto insert_sql = [](std::size_t rows) {
+      std::string sql = R"(INSERT INTO section_stats (analysis_id, channel, band, min_wavelength_m,
         max_wavelength_m, section_start_m, section_end_m, std_mm, peak_mm, peak_chainage_m, valid_fraction,
-        speed_kmh, limit_mm) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?))");
+        speed_kmh, limit_mm) VALUES )";
+      for (std::size_t r = 0; r < rows; ++r) sql += r == 0 ? "(?,?,?,?,?,?,?,?,?,?,?,?,?)" : ",(?,?,?,?,?,?,?,?,?,?,?,?,?)";
+      return sql;
+    };
+    std::optional<SQLite::Statement> full, rest;
     std::map<Channel, std::string> channel_names;
-    for (const auto& s : result.stats) {
-      st.bind(1, static_cast<int64_t>(aid));
-      // Bound without copies (SQLITE_STATIC): the strings outlive the step.
-      auto name = channel_names.find(s.channel);
-      if (name == channel_names.end()) name = channel_names.emplace(s.channel, std::string(Info(s.channel).name)).first;
-      st.bindNoCopy(2, name->second);
-      st.bindNoCopy(3, s.band);
-      st.bind(4, s.min_wavelength_m);
-      st.bind(5, s.max_wavelength_m);
-      st.bind(6, s.section_start_m);
-      st.bind(7, s.section_end_m);
-      BindReal(st, 8, units::MToMm(s.std_m));
-      BindReal(st, 9, units::MToMm(s.peak_m));
-      BindReal(st, 10, s.peak_chainage_m);
-      st.bind(11, s.valid_fraction);
-      BindReal(st, 12, units::MsToKmh(s.speed_ms));
-      BindReal(st, 13, units::MToMm(s.limit_m));
+    const auto& stats = result.stats;
+    for (std::size_t first = 0; first < stats.size(); first += kRowsPerInsert) {
+      const std::size_t rows = std::min(kRowsPerInsert, stats.size() - first);
+      auto& slot = rows == kRowsPerInsert ? full : rest;
+      if (!slot) slot.emplace(*db_, insert_sql(rows));
+      SQLite::Statement& st = *slot;
+      for (std::size_t r = 0; r < rows; ++r) {
+        const auto& s = stats[first + r];
+        const int b = static_cast<int>(r) * kColumns;
+        st.bind(b + 1, static_cast<int64_t>(aid));
+        // Bound without copies (SQLITE_STATIC): the strings outlive the step.
+        auto name = channel_names.find(s.channel);
+        if (name == channel_names.end()) name = channel_names.emplace(s.channel, std::string(Info(s.channel).name)).first;
+        st.bindNoCopy(b + 2, name->second);
+        st.bindNoCopy(b + 3, s.band);
+        st.bind(b + 4, s.min_wavelength_m);
+        st.bind(b + 5, s.max_wavelength_m);
+        st.bind(b + 6, s.section_start_m);
+        st.bind(b + 7, s.section_end_m);
+        BindReal(st, b + 8, units::MToMm(s.std_m));
+        BindReal(st, b + 9, units::MToMm(s.peak_m));
+        BindReal(st, b + 10, s.peak_chainage_m);
+        st.bind(b + 11, s.valid_fraction);
+        BindReal(st, b + 12, units::MsToKmh(s.speed_ms));
+        BindReal(st, b + 13, units::MToMm(s.limit_m));
+      }
       st.exec();
       st.reset();
     }
