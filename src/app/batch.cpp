@@ -564,8 +564,7 @@ BatchSummary ProcessInbox(store::Database& db, const BatchOptions& options, Inbo
   const auto& files = pipeline.files();
   const auto hashes = db.RunHashes();
   std::unordered_set<std::string> tracks_with_runs;
-  for (const auto& r : db.ListRuns())
-    if (!r.line.empty()) tracks_with_runs.insert(TrackKey(r.line, r.track));
+  for (const auto& [line, track] : db.StoredLinesAndTracks()) tracks_with_runs.insert(TrackKey(line, track));
   pipeline.Begin(options, std::unordered_set<std::string>(hashes.begin(), hashes.end()), std::move(tracks_with_runs),
                  db.path());
   std::optional<Checkpointer> checkpointer;

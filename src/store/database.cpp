@@ -303,6 +303,15 @@ std::vector<RunSummary> Database::ListRuns(const std::optional<std::string>& lin
   });
 }
 
+std::vector<std::pair<std::string, std::string>> Database::StoredLinesAndTracks() const {
+  return Guarded(path_, "listing the lines and tracks of the stored runs", [&] {
+    SQLite::Statement q(*db_, "SELECT DISTINCT line, COALESCE(track, '') FROM runs WHERE line IS NOT NULL AND line <> ''");
+    std::vector<std::pair<std::string, std::string>> out;
+    while (q.executeStep()) out.emplace_back(q.getColumn(0).getString(), q.getColumn(1).getString());
+    return out;
+  });
+}
+
 TrackRecord Database::LoadRecord(long long run_id) const {
   return Guarded(path_, fmt::format("reading run {}", run_id), [&] { return LoadRecordUnguarded(run_id); });
 }

@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
+#include <algorithm>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -56,6 +57,27 @@ TEST(Database, RunRoundTripKeepsSamplesMasksAndProvenance) {
   // The same content hash cannot be stored twice.
   EXPECT_THROW(db.InsertRun({"g.csv", "abc", 10, "trackwave-csv", "{}", 0.5, 100}, SmallRecord()), StorageError);
   EXPECT_EQ(db.ListRuns().size(), 1u);
+}
+
+TEST(Database, StoredLinesAndTracksListsEachOnceAndSkipsRunsWithoutALine) {
+  Database db(":memory:");
+  auto with = [](const char* line, const char* track) {
+    auto rec = SmallRecord();
+    rec.metadata.erase("line");
+    rec.metadata.erase("track");
+    if (line) rec.metadata["line"] = line;
+    if (track) rec.metadata["track"] = track;
+    return rec;
+  };
+  db.InsertRun({"a.csv", "a", 10, "p", "{}", 0.5, 100}, with("L1", "1"));
+  db.InsertRun({"b.csv", "b", 10, "p", "{}", 0.5, 100}, with("L1", "1"));  // the same track again
+  db.InsertRun({"c.csv", "c", 10, "p", "{}", 0.5, 100}, with("L1", "2"));
+  db.InsertRun({"d.csv", "d", 10, "p", "{}", 0.5, 100}, with("L2", nullptr));
+  db.InsertRun({"e.csv", "e", 10, "p", "{}", 0.5, 100}, with(nullptr, "1"));  // no line: no reference
+  auto got = db.StoredLinesAndTracks();
+  std::sort(got.begin(), got.end());
+  const std::vector<std::pair<std::string, std::string>> want{{"L1", "1"}, {"L1", "2"}, {"L2", ""}};
+  EXPECT_EQ(got, want);
 }
 
 TEST(Database, AnalysisReplacesPreviousAndFindingsQuery) {

@@ -195,6 +195,8 @@ class Database {
                       const EncodedRecord* encoded = nullptr);
   std::optional<RunSummary> GetRun(long long id) const;
   std::vector<RunSummary> ListRuns(const std::optional<std::string>& line = std::nullopt) const;
+  /// Each (line, track) that has a stored run with a line name, once (track "" when none).
+  std::vector<std::pair<std::string, std::string>> StoredLinesAndTracks() const;
   /// The stored record: segments, samples (SI), metadata and repairs.
   TrackRecord LoadRecord(long long run_id) const;
 
