@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "trackwave/core/error.hpp"
+#include "trackwave/core/units.hpp"
 #include "trackwave/dsp/fft.hpp"
 #include "trackwave/dsp/masked.hpp"
 
@@ -240,7 +241,7 @@ void BandpassZeroPhaseEach(const std::vector<double>& x, double spacing_m, const
   // second, slower tail falls as 1/j^2 from the corner of the sampled gain at the Nyquist
   // frequency (G is not zero there); at least 8192 samples of overlap keep it near 1e-11 of the
   // output for bands whose shortest wavelength is 12 samples or more (D1 at 0.25 m).
-  const double decay_m = longest / (2.0 * std::acos(-1.0) * std::sin(std::acos(-1.0) / (2.0 * order)));
+  const double decay_m = longest / (2.0 * units::kPi * std::sin(units::kPi / (2.0 * order)));
   const auto overlap = std::max<std::size_t>(8192, static_cast<std::size_t>(std::ceil(30.0 * decay_m / spacing_m)));
   std::size_t fft_n = m, first_out = pad, step = n;
   if (max_fft_size > 0 && m > max_fft_size) {

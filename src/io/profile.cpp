@@ -53,7 +53,7 @@ std::optional<double> UnitToSi(const std::string& unit) {
   if (unit == "km/h" || unit == "kmh") return units::kMetresPerSecondPerKmh;
   if (unit == "m/s") return 1.0;
   if (unit == "m/s2" || unit == "m/s^2") return 1.0;
-  if (unit == "g") return 9.80665;
+  if (unit == "g") return units::kMetresPerSecondSquaredPerG;
   return std::nullopt;
 }
 

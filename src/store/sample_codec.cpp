@@ -15,7 +15,8 @@ namespace {
 constexpr double kPow10[] = {1, 10, 100, 1e3, 1e4, 1e5, 1e6};
 constexpr int kMaxDecimals = 6;
 // The unit factors of the reader (io::UnitToSi): mm, cm, m (m/s, m/s^2), km/h, g.
-constexpr double kScales[] = {units::kMetresPerMillimetre, 1.0, units::kMetresPerSecondPerKmh, 1e-2, 9.80665};
+constexpr double kScales[] = {units::kMetresPerMillimetre, 1.0, units::kMetresPerSecondPerKmh, 1e-2,
+                                units::kMetresPerSecondSquaredPerG};
 constexpr std::int32_t kMaskedI32 = std::numeric_limits<std::int32_t>::min();
 constexpr std::int16_t kMaskedI16 = std::numeric_limits<std::int16_t>::min();
 

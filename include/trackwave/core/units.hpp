@@ -12,6 +12,8 @@ inline constexpr double kMillimetresPerMetre = 1e3;
 inline constexpr double kMetresPerSecondPerKmh = 1.0 / 3.6;
 inline constexpr double kKmhPerMetresPerSecond = 3.6;
 inline constexpr double kPi = 3.14159265358979323846;
+/// Standard gravity, by definition (CGPM 1901): the unit "g" of accelerometer exports.
+inline constexpr double kMetresPerSecondSquaredPerG = 9.80665;
 
 inline constexpr double MmToM(double mm) { return mm * kMetresPerMillimetre; }
 inline constexpr double MToMm(double m) { return m * kMillimetresPerMetre; }

@@ -21,7 +21,10 @@ namespace trackwave::vtsdm {
 inline constexpr int kVehicleDofs = 31;
 inline constexpr int kWheelsets = 4;
 inline constexpr int kWheels = 8;  ///< wheel j = 2 * wheelset + (0 left, 1 right)
-inline constexpr double kGravity = 9.81;  ///< m/s^2
+/// The gravitational acceleration the vehicle's weight is taken with [m/s^2]: 9.81, the usual
+/// value in vehicle-track dynamics (Zhai) and the paper's. Not standard gravity, which is the
+/// unit g of accelerometer exports (units::kMetresPerSecondSquaredPerG).
+inline constexpr double kGravity = 9.81;
 
 enum class DofKind { kLateral, kVertical, kRoll, kPitch, kYaw };
 
