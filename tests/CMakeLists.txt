@@ -57,3 +57,15 @@ target_include_directories(stepper_allocation_test PRIVATE ${CMAKE_CURRENT_SOURC
 # As in trackwave_test: no machine's FFTW wisdom in the tests.
 set_tests_properties(filter_response_matches_scipy report_in_browser psd_matches_scipy_welch
   PROPERTIES ENVIRONMENT "TRACKWAVE_FFT_WISDOM=")
+
+# The layering rule (docs/architecture.md) on the real tree, and on a tree that breaks it (dsp
+# including store), which the check must refuse.
+trackwave_layering_rules(${PROJECT_BINARY_DIR}/layering_rules.cmake)
+add_test(NAME Layering.IncludesFollowTheModuleDependencies
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DRULES=${PROJECT_BINARY_DIR}/layering_rules.cmake
+          -P ${PROJECT_SOURCE_DIR}/cmake/CheckLayering.cmake)
+add_test(NAME Layering.AnIncludeAgainstTheLayersIsRefused
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}/tests/data/layering
+          -DRULES=${PROJECT_BINARY_DIR}/layering_rules.cmake -P ${PROJECT_SOURCE_DIR}/cmake/CheckLayering.cmake)
+set_tests_properties(Layering.AnIncludeAgainstTheLayersIsRefused PROPERTIES
+  PASS_REGULAR_EXPRESSION "src/dsp/bad.cpp: module dsp includes trackwave/store/")
