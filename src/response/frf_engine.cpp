@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "trackwave/response/frf_engine.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -38,12 +40,13 @@ constexpr std::size_t kCrossfade = 256;
 // whose impulse response is dt a^n for n >= 1, the sampled kernel's tail exactly. What the
 // recursion does differently from the band-limited kernel (near its start, at high frequency)
 // has no memory and goes into the FFT's table (SubtractTransfer), so the sum of the two parts is
-// the full linear convolution.
+// the full linear convolution. Run adds outputs [first_output, end_output) only: with two bands,
+// one SlowModes per band's input, each feeding the outputs of its band.
 class SlowModes {
  public:
   SlowModes(const std::vector<vtsdm::VehicleMode>& modes, const std::array<double, 4>& offsets_m, double h, double dt,
-            int inputs)
-      : inputs_(inputs) {
+            int inputs, int first_output = 0, int end_output = kResponseOutputs)
+      : inputs_(inputs), first_output_(first_output), end_output_(end_output) {
     for (int s = 0; s < kWheelsets; ++s) {
       const double d = offsets_m[s] / h;
       shift_[s] = static_cast<long long>(std::floor(d + 1e-9));
@@ -94,7 +97,7 @@ class SlowModes {
   }
 
   // Steps to sample `until` (exclusive); from sample `first` on, adds w Re(beta_o z_n) to
-  // out[o * stride + n - first]. Per mode: the forcing over the range (each wheelset's input a
+  // out[o * stride + n - first] for the outputs o this instance feeds. Per mode: the forcing over the range (each wheelset's input a
   // contiguous run), the recursion, then each output's row.
   void Run(const std::vector<double>* const* src, long long n_samples, long long first, long long until, double* out,
            std::size_t stride) {
@@ -134,7 +137,7 @@ class SlowModes {
       f.force = prev;
       if (until <= first) continue;
       const auto skip = static_cast<std::size_t>(std::max(0LL, first - from));
-      for (int o = 0; o < kResponseOutputs; ++o) {
+      for (int o = first_output_; o < end_output_; ++o) {
         const double br = f.weight * f.output[o].real(), bi = f.weight * f.output[o].imag();
         double* row = out + static_cast<std::size_t>(o) * stride + (from + static_cast<long long>(skip) - first);
         for (std::size_t i = skip; i < count; ++i) row[i - skip] += br * z_re_[i] - bi * z_im_[i];
@@ -152,6 +155,7 @@ class SlowModes {
     Complex z = 0, force = 0;  // state and forcing at the last step
   };
   int inputs_;
+  int first_output_, end_output_;
   std::array<long long, kWheelsets> shift_{};
   std::array<double, kWheelsets> fraction_{};
   std::vector<Filter> filters_;
@@ -159,9 +163,27 @@ class SlowModes {
   std::vector<double> force_re_, force_im_, z_re_, z_im_;  // workspace of Run
 };
 
-vtsdm::ResponseSeries Apply(const vtsdm::LinearisedVehicle& vehicle, const vtsdm::RailInput& in, std::size_t block_size,
-                            double memory_tolerance, double recursive_decay_per_s) {
+// The engine over `in`; with `wheel` (the same segment in the wheel-rail band) the wheel-rail
+// outputs (wheel loads and creep forces, kOutWheelLoad on) are taken from `wheel` instead, in the
+// same pass: one transfer table, each input's forward transforms, and one inverse transform per
+// output, each output from its own band's spectrum. Every output then goes through the
+// arithmetic of a pass over its own input alone (the same table, the same blocks, the same
+// recursion steps in the same order), so the result is that of two passes to rounding: the
+// compiler's vectorisation may contract a multiply-add differently (by the buffers'
+// alignment), seen within 1.4e-15 of each output's peak (test FrfEngine.BothBandsInOnePass*).
+vtsdm::ResponseSeries Apply(const vtsdm::LinearisedVehicle& vehicle, const vtsdm::RailInput& in,
+                            const vtsdm::RailInput* wheel, std::size_t block_size, double memory_tolerance,
+                            double recursive_decay_per_s) {
   if (auto why = in.Validate(); !why.empty()) throw ConfigError("track input: " + why);
+  if (wheel) {
+    if (auto why = wheel->Validate(); !why.empty()) throw ConfigError("wheel-rail band input: " + why);
+    if (wheel->size() != in.size() || wheel->spacing_m != in.spacing_m ||
+        wheel->lateral_m.empty() != in.lateral_m.empty())
+      throw ConfigError(fmt::format("wheel-rail band input: {} samples at {:g} m{}, expected the response band "
+                                    "input's {} at {:g} m{}",
+                                    wheel->size(), wheel->spacing_m, wheel->lateral_m.empty() ? "" : " with alignment",
+                                    in.size(), in.spacing_m, in.lateral_m.empty() ? "" : " with alignment"));
+  }
   const std::size_t n = in.size();
   const double h = in.spacing_m;
   const double v = vehicle.speed_ms();
@@ -169,7 +191,13 @@ vtsdm::ResponseSeries Apply(const vtsdm::LinearisedVehicle& vehicle, const vtsdm
   const auto offsets = vehicle.wheelset_offsets_m();
   const bool lateral = !in.lateral_m.empty();
   const int inputs = lateral ? 3 : 2;
-  SlowModes slow(vehicle.ModesSlowerThan(recursive_decay_per_s), offsets, h, h / v, inputs);
+  // Source 0 is `in`, source 1 `wheel`; output o is computed from source_of(o).
+  const int sources = wheel ? 2 : 1;
+  const auto source_of = [&](int o) { return wheel && o >= vtsdm::kOutWheelLoad ? 1 : 0; };
+  const auto slow_modes = vehicle.ModesSlowerThan(recursive_decay_per_s);
+  std::vector<SlowModes> slow;
+  slow.emplace_back(slow_modes, offsets, h, h / v, inputs, 0, wheel ? vtsdm::kOutWheelLoad : kResponseOutputs);
+  if (wheel) slow.emplace_back(slow_modes, offsets, h, h / v, inputs, vtsdm::kOutWheelLoad, kResponseOutputs);
   // Kernel extent in samples: past (memory of the modes left to the FFT) and future (wheels
   // ahead of the carbody centre).
   const double memory_s = vehicle.MemoryS(memory_tolerance, recursive_decay_per_s);
@@ -196,7 +224,7 @@ vtsdm::ResponseSeries Apply(const vtsdm::LinearisedVehicle& vehicle, const vtsdm
   {
     const double dk = 1.0 / (static_cast<double>(m) * h);
     vehicle.TransferGrid(dk, bins, table.data());
-    slow.SubtractTransfer(2 * units::kPi * dk * h, bins, table.data());
+    slow.front().SubtractTransfer(2 * units::kPi * dk * h, bins, table.data());  // every output's (the same modes)
   }
 
   vtsdm::ResponseSeries out;
@@ -217,8 +245,10 @@ vtsdm::ResponseSeries Apply(const vtsdm::LinearisedVehicle& vehicle, const vtsdm
   // buffer from global sample b_j = c_j - fade - future on; its whole response (future before,
   // past after) fits in the m points, and is added into `acc`, which holds global samples
   // [base, base + m). Samples before b_{j+1} are complete once piece j is in.
-  const std::vector<double>* src[3] = {&in.left_m, &in.right_m, &in.lateral_m};
-  std::vector<std::vector<Complex>> spectra(inputs, std::vector<Complex>(bins));
+  const vtsdm::RailInput& second = wheel ? *wheel : in;
+  const std::vector<double>* src[2][3] = {{&in.left_m, &in.right_m, &in.lateral_m},
+                                          {&second.left_m, &second.right_m, &second.lateral_m}};
+  std::vector<std::vector<Complex>> spectra(static_cast<std::size_t>(sources * inputs), std::vector<Complex>(bins));
   dsp::RealFft fft(m);
   std::vector<double> acc(kResponseOutputs * m, 0.0);  // output-major
   const double scale = 1.0 / static_cast<double>(m);
@@ -241,7 +271,7 @@ vtsdm::ResponseSeries Apply(const vtsdm::LinearisedVehicle& vehicle, const vtsdm
     const auto off = static_cast<std::size_t>(g0 - base);
     const auto count = static_cast<std::size_t>(g1 - g0);
     const auto k0 = static_cast<std::size_t>(g0);
-    slow.Run(src, ll(n), g0, g1, acc.data() + off, m);
+    for (int s = 0; s < sources; ++s) slow[s].Run(src[s], ll(n), g0, g1, acc.data() + off, m);
     for (int p = 0; p < 3; ++p) {
       std::copy_n(acc.data() + (vtsdm::kOutAccZ + p) * m + off, count, out.acc_z[p].begin() + g0);
       std::copy_n(acc.data() + (vtsdm::kOutAccY + p) * m + off, count, out.acc_y[p].begin() + g0);
@@ -267,26 +297,27 @@ vtsdm::ResponseSeries Apply(const vtsdm::LinearisedVehicle& vehicle, const vtsdm
     const long long next = c + ll(step);
     const bool first = c == 0, last = next >= ll(n);
     const long long lo = first ? 0 : c - ll(fade), hi = last ? ll(n) : next + ll(fade);
-    for (int ch = 0; ch < inputs; ++ch) {
-      double* x = fft.real();
-      std::fill(x, x + m, 0.0);
-      const double* xs = src[ch]->data();
-      for (long long g = lo; g < hi; ++g) {
-        double w = 1;
-        if (!first && g <= c + ll(fade)) w = ramp(g - c);
-        else if (!last && g >= next - ll(fade)) w = 1 - ramp(g - next);
-        x[g - base] = w * xs[g];
+    for (int s = 0; s < sources; ++s)
+      for (int ch = 0; ch < inputs; ++ch) {
+        double* x = fft.real();
+        std::fill(x, x + m, 0.0);
+        const double* xs = src[s][ch]->data();
+        for (long long g = lo; g < hi; ++g) {
+          double w = 1;
+          if (!first && g <= c + ll(fade)) w = ramp(g - c);
+          else if (!last && g >= next - ll(fade)) w = 1 - ramp(g - next);
+          x[g - base] = w * xs[g];
+        }
+        fft.Forward();
+        std::copy(fft.spectrum(), fft.spectrum() + bins, spectra[static_cast<std::size_t>(s * inputs + ch)].begin());
       }
-      fft.Forward();
-      std::copy(fft.spectrum(), fft.spectrum() + bins, spectra[ch].begin());
-    }
     for (int o = 0; o < kResponseOutputs; ++o) {
       // y = sum_c t_c x_c, in real arithmetic (no NaN recovery of std::complex's operator*).
       Complex* y = fft.spectrum();
       std::fill(y, y + bins, Complex(0));
       for (int ch = 0; ch < inputs; ++ch) {
         const double* t = reinterpret_cast<const double*>(table.data() + (static_cast<std::size_t>(o) * kResponseInputs + ch) * bins);
-        const double* x = reinterpret_cast<const double*>(spectra[ch].data());
+        const double* x = reinterpret_cast<const double*>(spectra[static_cast<std::size_t>(source_of(o) * inputs + ch)].data());
         double* yy = reinterpret_cast<double*>(y);
         for (std::size_t b = 0; b < bins; ++b) {
           const double tr = t[2 * b], ti = t[2 * b + 1], xr = x[2 * b], xi = x[2 * b + 1];
@@ -319,12 +350,17 @@ vtsdm::ResponseSeries Apply(const vtsdm::LinearisedVehicle& vehicle, const vtsdm
 
 vtsdm::ResponseSeries ApplyFrf(const vtsdm::LinearisedVehicle& vehicle, const vtsdm::RailInput& in,
                                std::size_t block_size, double memory_tolerance) {
-  return Apply(vehicle, in, block_size, memory_tolerance, kFrfRecursiveDecayPerS);
+  return Apply(vehicle, in, nullptr, block_size, memory_tolerance, kFrfRecursiveDecayPerS);
+}
+
+vtsdm::ResponseSeries ApplyFrfBands(const vtsdm::LinearisedVehicle& vehicle, const vtsdm::RailInput& carbody,
+                                    const vtsdm::RailInput& wheel, std::size_t block_size, double memory_tolerance) {
+  return Apply(vehicle, carbody, &wheel, block_size, memory_tolerance, kFrfRecursiveDecayPerS);
 }
 
 vtsdm::ResponseSeries ApplyFrfDirect(const vtsdm::LinearisedVehicle& vehicle, const vtsdm::RailInput& in,
                                      double memory_tolerance) {
-  return Apply(vehicle, in, std::numeric_limits<std::size_t>::max() / 8, memory_tolerance, 0.0);
+  return Apply(vehicle, in, nullptr, std::numeric_limits<std::size_t>::max() / 8, memory_tolerance, 0.0);
 }
 
 }  // namespace trackwave::response

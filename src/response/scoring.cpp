@@ -163,12 +163,15 @@ ResponseAnalysis ScoreResponse(const TrackRecord& record, const ResponseOptions&
     auto it = series.find(key);
     if (it != series.end()) return it->second;
     const auto& ps = prepared.segments[s];
-    auto run = [&](const vtsdm::RailInput& in) {
-      return options.engine == Engine::kTime ? vtsdm::SimulateTrackInput(options.vehicle, in, time_options(v))
-                                             : ApplyFrf(linear_at(v), in);
-    };
-    vtsdm::ResponseSeries r = run(ps.input);
-    if (ps.separate_wheel_input()) TakeWheelOutputs(r, run(ps.wheel_input));
+    vtsdm::ResponseSeries r;
+    if (options.engine == Engine::kTime) {  // nonlinear: a run over each band's input
+      r = vtsdm::SimulateTrackInput(options.vehicle, ps.input, time_options(v));
+      if (ps.separate_wheel_input())
+        TakeWheelOutputs(r, vtsdm::SimulateTrackInput(options.vehicle, ps.wheel_input, time_options(v)));
+    } else {  // linear: both bands in one pass, equal to a run over each to rounding
+      r = ps.separate_wheel_input() ? ApplyFrfBands(linear_at(v), ps.input, ps.wheel_input)
+                                    : ApplyFrf(linear_at(v), ps.input);
+    }
     return series.emplace(key, std::move(r)).first->second;
   };
 

@@ -1,15 +1,22 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The frf engine's fast path (slow modes by recursion, the rest by overlap-save FFT) against the
-// reference path (every mode by one transform of the whole record, ApplyFrfDirect).
+// reference path (every mode by one transform of the whole record, ApplyFrfDirect); both bands
+// in one pass against a pass over each.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
+#include <string>
 
 #include "generated_track.hpp"
 #include "sample_vehicle.hpp"
+#include "trackwave/core/error.hpp"
 #include "trackwave/core/units.hpp"
+#include "trackwave/io/profile.hpp"
+#include "trackwave/io/reader.hpp"
 #include "trackwave/response/frf_engine.hpp"
+#include "trackwave/response/input.hpp"
 #include "trackwave/vtsdm/response_model.hpp"
 
 namespace trackwave::response {
@@ -53,6 +60,85 @@ TEST(FrfEngine, FastPathMatchesTheDirectTransform) {
   ExpectMatchesDirect(0.25, 350, 8192);           // overlap-save blocks
   ExpectMatchesDirect(0.25, 250, 8192);
   ExpectMatchesDirect(0.3, 350, 8192);            // a wheelset 10 m ahead: 33.3 samples, a fractional delay
+}
+
+// Every output of `got` against `ref`: the largest difference relative to the output's peak.
+double LargestRelativeDifference(const vtsdm::ResponseSeries& got, const vtsdm::ResponseSeries& ref) {
+  double e = 0;
+  for (int p = 0; p < 3; ++p) {
+    e = std::max(e, RelativeError(got.acc_z[p], ref.acc_z[p]));
+    if (!ref.acc_y[p].empty()) e = std::max(e, RelativeError(got.acc_y[p], ref.acc_y[p]));
+  }
+  for (auto field : {&vtsdm::ResponseSeries::unloading_ratio, &vtsdm::ResponseSeries::q_over_p,
+                     &vtsdm::ResponseSeries::min_wheel_load_n})
+    e = std::max(e, RelativeError(got.*field, ref.*field));
+  return e;
+}
+
+// The bundled recordings prepared as `analyze --vehicle` prepares them (default bands: carbody
+// 1.5-200 m, wheel-rail 3-200 m): line_a_up.csv (a gap, so two segments, and 80 masked
+// alignment samples bridged), the same run driven against the chainage, line_a_up_20261218.csv
+// (0.1 mm rms of measurement noise on every channel) and line_a_down_cn_gbk.csv (recorded
+// against the chainage, in the inspection train's frame).
+TEST(FrfEngine, BothBandsInOnePassEqualTwoPasses) {
+  const std::string dir = std::string(TRACKWAVE_SOURCE_DIR) + "/sample_data/";
+  struct Case {
+    const char* file;
+    const char* profile;
+    std::optional<TravelDirection> travel;
+    std::size_t block_size;
+  };
+  // 8192 and kFrfBlockSize: overlap-add pieces (the 5 km cn run fits one transform).
+  const Case cases[] = {{"line_a_up.csv", nullptr, {}, kFrfBlockSize},
+                        {"line_a_up.csv", nullptr, TravelDirection::kDecreasing, 8192},
+                        {"line_a_up_20261218.csv", nullptr, {}, kFrfBlockSize},
+                        {"line_a_down_cn_gbk.csv", "cn-inspection-gbk", {}, kFrfBlockSize}};
+  const vtsdm::LinearisedVehicle lv(vtsdm::testing::Crh380(), units::KmhToMs(350));
+  int segments = 0, bridged = 0;
+  for (const auto& c : cases) {
+    const TrackRecord record = io::ReadRecordFile(dir + c.file, c.profile ? io::BuiltinProfileByName(c.profile)
+                                                                        : io::CanonicalProfile());
+    InputOptions options;
+    options.travel = c.travel;
+    const PreparedInput prepared = PrepareInput(record, options);
+    ASSERT_FALSE(prepared.segments.empty()) << c.file;
+    for (const auto& ps : prepared.segments) {
+      SCOPED_TRACE(::testing::Message() << c.file << " segment " << ps.segment_index + 1 << ", blocks of "
+                                        << c.block_size);
+      ASSERT_TRUE(ps.separate_wheel_input());  // the default bands differ
+      ++segments;
+      bridged += static_cast<int>(std::count(ps.bridged.begin(), ps.bridged.end(), 1));
+      const auto one = ApplyFrfBands(lv, ps.input, ps.wheel_input, c.block_size);
+      auto two = ApplyFrf(lv, ps.input, c.block_size);
+      const auto wheel = ApplyFrf(lv, ps.wheel_input, c.block_size);
+      const auto carbody_band_wheel_outputs = two;  // the response band's own wheel-rail outputs
+      TakeWheelOutputs(two, vtsdm::ResponseSeries(wheel));
+      // The one pass computes every output by the arithmetic of a pass over that output's own
+      // band (the same table, blocks and recursion steps, in the same order); only the
+      // compiler's vectorisation of the loops (which elements an FMA contracts, by alignment)
+      // may differ: seen within 1.4e-15 of each output's peak, a few units in the last place.
+      // 1e-12 leaves room for rounding and nothing else: the two bands' wheel-rail outputs
+      // differ by 29-510 % of their peak here, their carbody outputs by 2e-4 to 1.1e-3
+      // (both checked below, so that taking an output from the wrong band fails).
+      EXPECT_LT(LargestRelativeDifference(one, two), 1e-12);
+      EXPECT_EQ(one.wheel_lift_s, two.wheel_lift_s);
+      EXPECT_GT(RelativeError(carbody_band_wheel_outputs.unloading_ratio, wheel.unloading_ratio), 0.05);
+      EXPECT_GT(RelativeError(wheel.acc_z[0], two.acc_z[0]), 1e-5);
+    }
+  }
+  EXPECT_EQ(segments, 6);  // two (the gap), two, one and one
+  EXPECT_GT(bridged, 0);
+}
+
+TEST(FrfEngine, BothBandsNeedTheSameGrid) {
+  const auto in = testing::GeneratedTrack(3000, 0.25, 3352);
+  const vtsdm::LinearisedVehicle lv(vtsdm::testing::Crh380(), units::KmhToMs(350));
+  auto shorter = in;
+  for (auto* x : {&shorter.left_m, &shorter.right_m, &shorter.lateral_m}) x->pop_back();
+  auto vertical_only = in;
+  vertical_only.lateral_m.clear();
+  EXPECT_THROW(ApplyFrfBands(lv, in, shorter), ConfigError);
+  EXPECT_THROW(ApplyFrfBands(lv, in, vertical_only), ConfigError);
 }
 
 }  // namespace

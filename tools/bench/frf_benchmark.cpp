@@ -2,7 +2,8 @@
 // Google Benchmark of the `frf` response engine (issue 7, section 4): 100 km of a generated
 // TB/T 3352 track (both rails' level and the alignment, 1.5-200 m, 0.25 m spacing) at 350 km/h,
 // all outputs (carbody vertical and lateral acceleration at three points, wheel loads, creep
-// forces). One iteration is what a user pays per speed and segment: the linearised vehicle
+// forces); and the same with the wheel-rail outputs from their own band (BM_FrfTwoBands*,
+// session 7). One iteration is what a user pays per speed and segment: the linearised vehicle
 // assembled (a 62-state eigen-decomposition) and applied by FFT. The counter
 // real_time_factor is the running time covered (100 km / 350 km/h = 1029 s) per CPU second.
 //   build/tools/bench/frf_benchmark [--benchmark_filter=...]
@@ -12,6 +13,7 @@
 #include "sample_vehicle.hpp"
 #include "trackwave/core/units.hpp"
 #include "trackwave/response/frf_engine.hpp"
+#include "trackwave/response/input.hpp"
 
 namespace {
 
@@ -53,6 +55,31 @@ void BM_FrfBlock(benchmark::State& state) {
   Run(state, [block](const auto& lv, const auto& in) { return response::ApplyFrf(lv, in, block); });
 }
 BENCHMARK(BM_FrfBlock)->Arg(16384)->Arg(65536)->Unit(benchmark::kMillisecond);
+
+// Two bands, as `analyze --vehicle` runs them by default: the carbody outputs from the 1.5-200 m
+// input, the wheel-rail outputs from the same track generated over 3-200 m (the work does not
+// depend on the values). Before session 7: a pass over each band's input, the wheel-rail
+// outputs of the second taken into the first. After: both in one pass (ApplyFrfBands).
+const vtsdm::RailInput& WheelTrack100km() {
+  static const auto in = response::testing::GeneratedTrack(100e3, 0.25, 3352, response::kDefaultWheelMinWavelengthM);
+  return in;
+}
+
+void BM_FrfTwoBandsTwoPasses100km350(benchmark::State& state) {
+  const auto& wheel = WheelTrack100km();
+  Run(state, [&wheel](const auto& lv, const auto& in) {
+    auto r = response::ApplyFrf(lv, in);
+    response::TakeWheelOutputs(r, response::ApplyFrf(lv, wheel));
+    return r;
+  });
+}
+BENCHMARK(BM_FrfTwoBandsTwoPasses100km350)->Unit(benchmark::kMillisecond);
+
+void BM_FrfTwoBandsOnePass100km350(benchmark::State& state) {
+  const auto& wheel = WheelTrack100km();
+  Run(state, [&wheel](const auto& lv, const auto& in) { return response::ApplyFrfBands(lv, in, wheel); });
+}
+BENCHMARK(BM_FrfTwoBandsOnePass100km350)->Unit(benchmark::kMillisecond);
 
 // The reference path: every mode in one transform of the whole record, its memory cut at
 // 1e-5 (77 s) as the engine did before the slow modes were split off.

@@ -39,6 +39,20 @@ inline constexpr double kFrfRecursiveDecayPerS = 1.0;
 vtsdm::ResponseSeries ApplyFrf(const vtsdm::LinearisedVehicle& vehicle, const vtsdm::RailInput& input,
                                std::size_t block_size = kFrfBlockSize, double memory_tolerance = kFrfMemoryTolerance);
 
+/// Two bands of one segment in one pass: the carbody outputs (acc_z, acc_y) of `carbody` (the
+/// response band's input, PreparedSegment::input) and the wheel-rail outputs (wheel loads,
+/// unloading ratio, Q/P, wheel lift) of `wheel` (the same segment in the wheel-rail band,
+/// PreparedSegment::wheel_input; same length, spacing and channels, else ConfigError). Equal to
+/// ApplyFrf(carbody) with TakeWheelOutputs(..., ApplyFrf(wheel)) to rounding (seen within
+/// 1.4e-15 of each output's peak; test FrfEngine.BothBandsInOnePassEqualTwoPasses): the same
+/// arithmetic per output, but the transfer table is computed once, each
+/// output is transformed back once from its own band's spectrum, and only the forward
+/// transforms (3 per input per block) and the slow modes' forcing are done per band. About 0.6x
+/// the CPU of two passes (docs/performance.md, session 7).
+vtsdm::ResponseSeries ApplyFrfBands(const vtsdm::LinearisedVehicle& vehicle, const vtsdm::RailInput& carbody,
+                                    const vtsdm::RailInput& wheel, std::size_t block_size = kFrfBlockSize,
+                                    double memory_tolerance = kFrfMemoryTolerance);
+
 /// The reference path: every mode by one transform of the whole record with the memory of all
 /// modes at `memory_tolerance` (77 s at 1e-5, 616 s at 1e-9 for the CRH380 at 350 km/h). Slow
 /// and memory-hungry: for tests and benchmarks.
