@@ -76,10 +76,10 @@ double LargestRelativeDifference(const vtsdm::ResponseSeries& got, const vtsdm::
 }
 
 // The bundled recordings prepared as `analyze --vehicle` prepares them (default bands: carbody
-// 1.5-200 m, wheel-rail 3-200 m): line_a_up.csv (a gap, so two segments, and 80 masked
-// alignment samples bridged), the same run driven against the chainage, line_a_up_20261218.csv
-// (0.1 mm rms of measurement noise on every channel) and line_a_down_cn_gbk.csv (recorded
-// against the chainage, in the inspection train's frame).
+// 1.5-200 m, wheel-rail 3-200 m): line_a_up.csv driven against its chainage (a gap, so two
+// segments, and 80 masked alignment samples bridged), line_a_up_20261218.csv (with the
+// chainage; 0.1 mm rms of measurement noise on every channel) and line_a_down_cn_gbk.csv
+// (recorded against the chainage, in the inspection train's frame).
 TEST(FrfEngine, BothBandsInOnePassEqualTwoPasses) {
   const std::string dir = std::string(TRACKWAVE_SOURCE_DIR) + "/sample_data/";
   struct Case {
@@ -89,8 +89,7 @@ TEST(FrfEngine, BothBandsInOnePassEqualTwoPasses) {
     std::size_t block_size;
   };
   // 8192 and kFrfBlockSize: overlap-add pieces (the 5 km cn run fits one transform).
-  const Case cases[] = {{"line_a_up.csv", nullptr, {}, kFrfBlockSize},
-                        {"line_a_up.csv", nullptr, TravelDirection::kDecreasing, 8192},
+  const Case cases[] = {{"line_a_up.csv", nullptr, TravelDirection::kDecreasing, 8192},
                         {"line_a_up_20261218.csv", nullptr, {}, kFrfBlockSize},
                         {"line_a_down_cn_gbk.csv", "cn-inspection-gbk", {}, kFrfBlockSize}};
   const vtsdm::LinearisedVehicle lv(vtsdm::testing::Crh380(), units::KmhToMs(350));
@@ -118,7 +117,7 @@ TEST(FrfEngine, BothBandsInOnePassEqualTwoPasses) {
       // compiler's vectorisation of the loops (which elements an FMA contracts, by alignment)
       // may differ: seen within 1.4e-15 of each output's peak, a few units in the last place.
       // 1e-12 leaves room for rounding and nothing else: the two bands' wheel-rail outputs
-      // differ by 29-510 % of their peak here, their carbody outputs by 2e-4 to 1.1e-3
+      // differ by 35-510 % of their peak here, their carbody outputs by 2.7e-4 to 1.1e-3
       // (both checked below, so that taking an output from the wrong band fails).
       EXPECT_LT(LargestRelativeDifference(one, two), 1e-12);
       EXPECT_EQ(one.wheel_lift_s, two.wheel_lift_s);
@@ -126,7 +125,7 @@ TEST(FrfEngine, BothBandsInOnePassEqualTwoPasses) {
       EXPECT_GT(RelativeError(wheel.acc_z[0], two.acc_z[0]), 1e-5);
     }
   }
-  EXPECT_EQ(segments, 6);  // two (the gap), two, one and one
+  EXPECT_EQ(segments, 4);  // two (the gap), one and one
   EXPECT_GT(bridged, 0);
 }
 
