@@ -19,7 +19,7 @@ trackwave_module(vtsdm
   SOURCES vtsdm/vehicle.cpp vtsdm/vehicle_model.cpp vtsdm/contact.cpp vtsdm/newmark.cpp vtsdm/rigid_system.cpp vtsdm/recorder.cpp
           vtsdm/simulation.cpp vtsdm/vehicle_stepper.cpp vtsdm/flexible_stepper.cpp vtsdm/modal.cpp vtsdm/frequency_response.cpp vtsdm/excitation.cpp
           vtsdm/linearised_response.cpp vtsdm/track_input.cpp
-          vtsdm/thresholds.cpp vtsdm/track.cpp
+          vtsdm/thresholds.cpp vtsdm/track.cpp vtsdm/run_status.cpp
   DEPS trackwave::core Eigen3::Eigen fmt::fmt Threads::Threads)
 
 # Vehicle and track parameter files: the strict TOML schema, outside the numerical kernel.

@@ -37,7 +37,7 @@ add_test(NAME psd_matches_scipy_welch
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/psd_vs_scipy.py $<TARGET_FILE:trackwave>
   WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
 
-trackwave_test(vtsdm_test SOURCES vtsdm/newmark_test.cpp vtsdm/vehicle_test.cpp vtsdm/track_test.cpp vtsdm/creep_test.cpp vtsdm/thresholds_test.cpp vtsdm/modal_labels_test.cpp vtsdm/ballasted_track_test.cpp vtsdm/sway_test.cpp vtsdm/sine_entry_test.cpp LIBS trackwave::params)
+trackwave_test(vtsdm_test SOURCES vtsdm/newmark_test.cpp vtsdm/vehicle_test.cpp vtsdm/track_test.cpp vtsdm/creep_test.cpp vtsdm/thresholds_test.cpp vtsdm/modal_labels_test.cpp vtsdm/ballasted_track_test.cpp vtsdm/sway_test.cpp vtsdm/sine_entry_test.cpp vtsdm/run_status_test.cpp LIBS trackwave::params)
 trackwave_test(params_test SOURCES params/parameter_files_test.cpp LIBS trackwave::params)
 
 trackwave_test(response_test SOURCES response/engines_test.cpp response/frf_engine_test.cpp response/flexible_unloading_test.cpp response/wheel_lift_test.cpp LIBS trackwave::response trackwave::params trackwave::io)

@@ -49,8 +49,8 @@ nlohmann::json ResultJson(const vtsdm::ThresholdResult& t, bool monotone) {
                      {"steady_a_max_ms2", s.steady_a_max_ms2}, {"simulated", s.simulated},
                      // `converged` (docs/commands.md): false for a run not used, whatever the
                      // reason; `status` says which (null when not simulated).
-                     {"converged", s.status == "ok"},
-                     {"status", s.simulated ? nlohmann::json(s.status) : nlohmann::json()}});
+                     {"converged", vtsdm::Usable(s.status)},
+                     {"status", s.simulated ? nlohmann::json(ToString(s.status)) : nlohmann::json()}});
   const auto& g = t.regression;
   // Equation 7 in the paper's units: k [m/s^2 per mm] against v' [km/h].
   nlohmann::json reg{{"a_max_per_wavelength", g.a_max_per_wavelength},

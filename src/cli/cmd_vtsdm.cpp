@@ -174,7 +174,7 @@ nlohmann::json PeakJson(const response::Peak& p, bool ok, double scale = 1) {
 
 // The measured-input run: JSON of every segment and the largest values over all of them.
 nlohmann::json MeasuredJson(const response::MeasuredSimulation& m, const std::vector<std::string>& warnings,
-                            const std::string& status, const std::string& message) {
+                            vtsdm::RunStatus status, const std::string& message) {
   nlohmann::json segs = nlohmann::json::array();
   const response::SegmentRun* worst[6] = {nullptr, nullptr, nullptr, nullptr, nullptr, nullptr};
   double wheel_lift_s = 0;  // over the segments that ended ok
@@ -183,7 +183,7 @@ nlohmann::json MeasuredJson(const response::MeasuredSimulation& m, const std::ve
     if (!w || f(s) > f(*w)) w = &s;
   };
   for (const auto& s : m.segments) {
-    const bool ok = s.status == "ok";
+    const bool ok = vtsdm::Usable(s.status);
     nlohmann::json j{{"segment", s.segment_index + 1},
                      {"from_m", s.from_m},
                      {"to_m", s.to_m},
@@ -195,7 +195,7 @@ nlohmann::json MeasuredJson(const response::MeasuredSimulation& m, const std::ve
                      {"window", {{"from_m", s.window_from_m}, {"to_m", s.window_to_m}, {"from_s", s.window_from_s},
                                  {"to_s", s.window_to_s}, {"excludes", "lead-in, settling length and lead-out"},
                                  {"position", "carbody centre"}}},
-                     {"status", s.status},
+                     {"status", ToString(s.status)},
                      {"message", s.message},
                      {"steps", s.steps},
                      {"not_converged_steps", s.not_converged_steps},
@@ -245,7 +245,7 @@ nlohmann::json MeasuredJson(const response::MeasuredSimulation& m, const std::ve
   const nlohmann::json rd = where(worst[5], [](const R& x) -> const response::Peak& { return x.rail_deflection_m; }, 1e3);
   nlohmann::json maxima{{"max_acc_z_ms2", az},          {"max_acc_y_ms2", ay},     {"max_unloading_ratio", un},
                         {"max_q_over_p", qp},           {"min_wheel_load_kn", wl}, {"max_rail_deflection_mm", rd}};
-  return {{"status", status},
+  return {{"status", ToString(status)},
           {"message", message},
           {"warnings", warnings},
           {"band_m", {m.band.min_wavelength_m, m.band.max_wavelength_m}},
@@ -405,10 +405,12 @@ int RunSimulate(const std::vector<std::string>& args, Context& ctx) {
     // when both happen.
     long long outside = 0, not_converged = 0;
     for (const auto& s : m.segments) {
-      outside += s.status == "outside_model";
-      not_converged += s.status != "ok" && s.status != "outside_model";
+      outside += s.status == vtsdm::RunStatus::kOutsideModel;
+      not_converged += s.status == vtsdm::RunStatus::kNotConverged;
     }
-    const std::string status = outside ? "outside_model" : not_converged ? "not_converged" : "ok";
+    const vtsdm::RunStatus status = outside         ? vtsdm::RunStatus::kOutsideModel
+                                    : not_converged ? vtsdm::RunStatus::kNotConverged
+                                                    : vtsdm::RunStatus::kOk;
     std::string message;
     if (outside)
       message = fmt::format("{} of {} segments left the model's range of validity (outside_model)", outside,
@@ -438,12 +440,12 @@ int RunSimulate(const std::vector<std::string>& args, Context& ctx) {
                              vehicle.params.name, speed_kmh, track_label, source, m.band.min_wavelength_m,
                              m.band.max_wavelength_m, m.wheel_band.min_wavelength_m, m.wheel_band.max_wavelength_m,
                              ToString(m.travel), m.segments.front().lead_in_m,
-                             m.segments.front().settle_m, m.settling.mode, status);
+                             m.segments.front().settle_m, m.settling.mode, ToString(status));
       for (const auto& s : m.segments) {
         ctx.out << fmt::format("  segment {} ({:.1f}-{:.1f} m, window {:.1f}-{:.1f} m, {} bridged): ", s.segment_index + 1,
                                s.from_m, s.to_m, s.window_from_m, s.window_to_m, s.bridged_in_window);
-        if (s.status != "ok") {
-          ctx.out << "maxima - (" << s.status << ")\n";  // a diverged run's values mean nothing
+        if (!vtsdm::Usable(s.status)) {
+          ctx.out << "maxima - (" << ToString(s.status) << ")\n";  // a diverged run's values mean nothing
         } else {
           ctx.out << fmt::format("max carbody acceleration {:.4f} m/s^2 at {:.1f} m", s.acc_z[0].value,
                                  s.acc_z[0].chainage_m);
@@ -455,12 +457,12 @@ int RunSimulate(const std::vector<std::string>& args, Context& ctx) {
                                  MToMm(s.rail_deflection_m.value));
           if (s.wheel_lift_s > 0)
             ctx.out << fmt::format("; wheel lift {:.1f} ms from {:.1f} m", 1e3 * s.wheel_lift_s, s.wheel_lift_first_m);
-          ctx.out << "; " << s.status << "\n";
+          ctx.out << "; " << ToString(s.status) << "\n";
         }
         if (!s.message.empty()) ctx.out << "    " << s.message << "\n";
       }
     }
-    return status == "ok" ? 0 : 1;
+    return vtsdm::Usable(status) ? 0 : 1;
   }
 
   // Time histories stream to the file as they are computed: memory does not grow with the run.
@@ -502,9 +504,9 @@ int RunSimulate(const std::vector<std::string>& args, Context& ctx) {
   for (const auto& w : warnings) ctx.Info("warning: " + w);
   const double run_from = -so.lead_in_m, run_to = sine.waves * sine.wavelength_m;
   // A run that did not converge has no meaningful maxima (they reach 1e19): null / "-".
-  const bool ok = r.status == "ok";
+  const bool ok = vtsdm::Usable(r.status);
   auto num = [ok](double v) { return ok ? nlohmann::json(v) : nlohmann::json(nullptr); };
-  nlohmann::json j{{"status", r.status},
+  nlohmann::json j{{"status", ToString(r.status)},
                    {"steady_state_carbody_acc_ms2", steady},
                    {"warnings", warnings},
                    {"message", r.message},
@@ -543,7 +545,7 @@ int RunSimulate(const std::vector<std::string>& args, Context& ctx) {
       ctx.out << fmt::format("{} at {:g} km/h on {} track: status {}; max carbody acceleration {:.4f} m/s^2 (lead "
                              "wheelset {:.1f}-{:.1f} m); max unloading ratio {:.3f}; min wheel load {:.1f} kN; max rail "
                              "deflection {:.3f} mm (whole run){}; {} steps\n",
-                             vehicle.params.name, speed_kmh, track_label, r.status, r.max_carbody_acc_ms2,
+                             vehicle.params.name, speed_kmh, track_label, ToString(r.status), r.max_carbody_acc_ms2,
                              r.max_carbody_acc_window_start_m, r.max_carbody_acc_window_end_m, r.max_unloading_ratio,
                              r.min_wheel_load_n * 1e-3, MToMm(r.max_rail_deflection_m),
                              r.wheel_lift_s > 0 ? fmt::format("; wheel lift {:.1f} ms from lead wheelset {:.1f} m",
@@ -552,11 +554,11 @@ int RunSimulate(const std::vector<std::string>& args, Context& ctx) {
                              r.steps);
     else
       ctx.out << fmt::format("{} at {:g} km/h on {} track: status {}; maxima -; {} steps\n", vehicle.params.name,
-                             speed_kmh, track_label, r.status, r.steps);
+                             speed_kmh, track_label, ToString(r.status), r.steps);
     if (!r.message.empty()) ctx.out << "  " << r.message << "\n";
     ctx.out << fmt::format("  steady state (rigid track, linearised): {:.4f} m/s^2\n", steady);
   }
-  return r.status == "ok" ? 0 : 1;
+  return vtsdm::Usable(r.status) ? 0 : 1;
 }
 
 }  // namespace trackwave::cli

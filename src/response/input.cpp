@@ -86,7 +86,7 @@ void TakeWheelOutputs(vtsdm::ResponseSeries& carbody, vtsdm::ResponseSeries&& wh
   carbody.wheel_lift_s = std::move(wheel.wheel_lift_s);
   carbody.steps += wheel.steps;
   carbody.not_converged_steps += wheel.not_converged_steps;
-  if (carbody.status == "ok" && wheel.status != "ok") {
+  if (vtsdm::Usable(carbody.status) && !vtsdm::Usable(wheel.status)) {
     carbody.status = wheel.status;
     carbody.message = "wheel-rail band run: " + wheel.message;
   }

@@ -299,8 +299,8 @@ ResponseAnalysis ScoreResponse(const TrackRecord& record, const ResponseOptions&
   // A section whose time-engine run failed: "outside_model" (a wheelset beyond the flange
   // clearance or a non-finite state, docs/model.md "Range of validity") or "not_converged"
   // (Newton), counted apart; the run's message is the reason.
-  auto unscored_by_model = [&](SectionResponse& sr, const std::string& status, const std::string& message) {
-    const bool outside = status == "outside_model";
+  auto unscored_by_model = [&](SectionResponse& sr, vtsdm::RunStatus status, const std::string& message) {
+    const bool outside = status == vtsdm::RunStatus::kOutsideModel;
     sr.status = outside ? "outside_model" : "not_converged";
     sr.reason = "time engine: " + message;
     ++(outside ? out.outside_model_sections : out.not_converged_sections);
@@ -354,7 +354,7 @@ ResponseAnalysis ScoreResponse(const TrackRecord& record, const ResponseOptions&
     sr.window_end_m = ps.ChainageAt(ps.input.spacing_m * static_cast<double>(best->k1 - 1));
     if (sr.window_start_m > sr.window_end_m) std::swap(sr.window_start_m, sr.window_end_m);
     for (std::size_t i = best->k0; i < best->k1; ++i) sr.bridged_samples += ps.bridged[i];
-    if (r.status != "ok") {
+    if (!vtsdm::Usable(r.status)) {
       unscored_by_model(sr, r.status, r.message);
       continue;
     }
@@ -389,7 +389,7 @@ ResponseAnalysis ScoreResponse(const TrackRecord& record, const ResponseOptions&
         TakeWheelOutputs(t, vtsdm::SimulateTrackInput(options.vehicle, window_of(ps.wheel_input), time_options(sr.speed_ms)));
       sr.frf_max_acc_z_ms2 = sr.max_acc_z_ms2[0];
       sr.engine = "time";
-      if (t.status != "ok") {
+      if (!vtsdm::Usable(t.status)) {
         unscored_by_model(sr, t.status, t.message);
         continue;
       }

@@ -100,7 +100,7 @@ SimulationResult Recorder::Finish(long long window_shifts) {
   // Leaving the model's range is the cause when both happen (a hunting wheelset grows until
   // Newton fails); it is reported first.
   if (outside_.wheelset >= 0) {
-    r_.status = "outside_model";
+    r_.status = RunStatus::kOutsideModel;
     r_.message = fmt::format(
         "wheelset {} moved {:.1f} mm laterally relative to the track at t = {:.3f} s (leading wheelset at {:.1f} m), "
         "beyond the flange clearance of {:.1f} mm: its flange would run against the rail, and the model has no flange "
@@ -109,7 +109,7 @@ SimulationResult Recorder::Finish(long long window_shifts) {
         units::MToMm(m_.params.flange_clearance_m));
     if (!not_converged.empty()) r_.message += "; then " + not_converged;
   } else if (!not_converged.empty()) {
-    r_.status = "not_converged";
+    r_.status = RunStatus::kNotConverged;
     r_.message = not_converged;
   }
   return std::move(r_);

@@ -194,15 +194,15 @@ ThresholdResult ComputeThresholds(const VehicleParameters& vehicle, const Thresh
     track = PrepareTrack(o.simulation.track, o.simulation.newmark);
   }
   // The protocol's a_max (outside the lock) and the run's status (SimulationResult): NaN when
-  // the run left the model ("outside_model") or did not converge ("not_converged"): never used.
+  // the run left the model (outside_model) or did not converge (not_converged): never used.
   struct Run {
     double a_max_ms2;
-    std::string status;
+    RunStatus status;
   };
   auto a_max = [&](std::size_t s, double wavelength, double amplitude) -> Run {
     const double speed = o.speeds_ms[s];
     double value = 0;
-    std::string status = "ok";
+    RunStatus status = RunStatus::kOk;
     if (!paper) {
       value = amplitude * steady(speed, wavelength);
     } else {
@@ -213,7 +213,7 @@ ThresholdResult ComputeThresholds(const VehicleParameters& vehicle, const Thresh
       so.on_sample = [](const SimulationSample&) {};
       const auto r = SimulateSine(vehicle, SineExcitation{wavelength, amplitude, o.waves, 0.0, o.direction}, so);
       value = r.max_carbody_acc_ms2;
-      if (r.status != "ok") {
+      if (!Usable(r.status)) {
         std::lock_guard<std::mutex> lock(mutex);
         run_warnings[s].push_back(fmt::format("{:.0f} km/h, {:g} m, {:g} mm: {}; this run is not used",
                                               units::MsToKmh(speed), wavelength, units::MToMm(amplitude), r.message));
@@ -225,10 +225,9 @@ ThresholdResult ComputeThresholds(const VehicleParameters& vehicle, const Thresh
   };
   // What the unused runs among `statuses` ended as, for an error: "2 left the model's range of
   // validity (outside_model), 1 did not converge".
-  auto why_unused = [](const std::vector<std::string>& statuses) {
-    const auto outside = std::count(statuses.begin(), statuses.end(), "outside_model");
-    const auto others = std::count_if(statuses.begin(), statuses.end(),
-                                      [](const std::string& x) { return x != "ok" && x != "outside_model"; });
+  auto why_unused = [](const std::vector<RunStatus>& statuses) {
+    const auto outside = std::count(statuses.begin(), statuses.end(), RunStatus::kOutsideModel);
+    const auto others = std::count(statuses.begin(), statuses.end(), RunStatus::kNotConverged);
     std::string out;
     if (outside > 0) out = fmt::format("{} left the model's range of validity (outside_model)", outside);
     if (others > 0) out += fmt::format("{}{} did not converge", out.empty() ? "" : ", ", others);
@@ -248,7 +247,7 @@ ThresholdResult ComputeThresholds(const VehicleParameters& vehicle, const Thresh
     for (std::size_t i = 0; i < nl; ++i) {
       auto& p = result.sweep[s * nl + i];
       p = {o.speeds_ms[s], o.wavelengths_m[i], std::nan(""), o.sweep_amplitude_m * steady(o.speeds_ms[s], o.wavelengths_m[i]),
-           false, "ok"};
+           false, RunStatus::kOk};
       if (p.steady_a_max_ms2 > result.sweep[s * nl + steady_peak[s]].steady_a_max_ms2) steady_peak[s] = i;
     }
     result.rows[s].speed_ms = o.speeds_ms[s];
@@ -283,7 +282,7 @@ ThresholdResult ComputeThresholds(const VehicleParameters& vehicle, const Thresh
   };
   std::vector<std::vector<char>> amplitude_queued(ns, std::vector<char>(na, 0));
   std::vector<char> amplitude_failed(ns, 0);
-  std::vector<std::vector<std::string>> amplitude_status(ns, std::vector<std::string>(na, "ok"));
+  std::vector<std::vector<RunStatus>> amplitude_status(ns, std::vector<RunStatus>(na, RunStatus::kOk));
   auto amplitude_batch_done = [&](std::size_t s) {  // under the lock
     if (amplitude_failed[s] || !amplitudes_settled(s)) {
       std::vector<std::size_t> rest;
@@ -315,7 +314,7 @@ ThresholdResult ComputeThresholds(const VehicleParameters& vehicle, const Thresh
         std::lock_guard<std::mutex> lock(mutex);
         result.rows[s].amplitude_sweep[k].second = a.a_max_ms2;
         amplitude_status[s][k] = a.status;
-        if (a.status != "ok") amplitude_failed[s] = 1;
+        if (!Usable(a.status)) amplitude_failed[s] = 1;
         report(0, true);
         if (--amplitude_in_flight[s] == 0) amplitude_batch_done(s);
       });
@@ -367,7 +366,7 @@ ThresholdResult ComputeThresholds(const VehicleParameters& vehicle, const Thresh
       if (p.used() && (best == nl || p.a_max_ms2 > result.sweep[s * nl + best].a_max_ms2)) best = i;
     }
     if (best == nl) {
-      std::vector<std::string> statuses;
+      std::vector<RunStatus> statuses;
       for (std::size_t i = 0; i < nl; ++i)
         if (result.sweep[s * nl + i].simulated) statuses.push_back(result.sweep[s * nl + i].status);
       throw NumericalError(fmt::format("{:.0f} km/h: no run of the wavelength sweep can be used: {} (the warnings name "
@@ -386,7 +385,7 @@ ThresholdResult ComputeThresholds(const VehicleParameters& vehicle, const Thresh
       if (const auto& q = result.sweep[s * nl + i]; i != best && q.simulated && !q.used())
         w.push_back(fmt::format("{:.0f} km/h: the run at {:g} m, next to the sensitive wavelength, {} and is not used: "
                                 "the sensitive wavelength may be wrong", units::MsToKmh(row.speed_ms), q.wavelength_m,
-                                q.status == "outside_model" ? "left the model's range of validity (outside_model)"
+                                q.status == RunStatus::kOutsideModel ? "left the model's range of validity (outside_model)"
                                                             : "did not converge"));
     const bool refinable = o.refine_evaluations > 0 && best > 0 && best < nl - 1;
     if (!refinable) report(-o.refine_evaluations, false);  // planned at the start

@@ -96,7 +96,7 @@ void ExpectEnginesAgree(const vtsdm::RailInput& in, double speed_kmh, bool flexi
   o.speed_ms = v;
   o.flexible_track = flexible;
   const auto time = vtsdm::SimulateTrackInput(veh, in, o);
-  ASSERT_EQ(time.status, "ok") << time.message;
+  ASSERT_EQ(time.status, vtsdm::RunStatus::kOk) << time.message;
   const std::size_t per = static_cast<std::size_t>(200 / in.spacing_m);
   const std::size_t i0 = per, i1 = in.size() - per;
   for (std::size_t s = i0; s + per <= i1; s += per) {
@@ -156,7 +156,7 @@ TEST(ResponseEngines, SmoothLongWaveProfileGivesSmallUnloadingOnTheFlexibleTrack
   o.speed_ms = units::KmhToMs(300);
   o.flexible_track = true;
   const auto r = vtsdm::SimulateTrackInput(Crh380(), prepared.segments[0].input, o);
-  EXPECT_EQ(r.status, "ok") << r.message;
+  EXPECT_EQ(r.status, vtsdm::RunStatus::kOk) << r.message;
   const std::size_t n = r.unloading_ratio.size();
   const double unloading = MaxAbs(r.unloading_ratio, 0, n);
   // A 40-200 m profile of a few mm moves the wheels by fractions of a newton-per-kilonewton:
@@ -176,7 +176,7 @@ TEST(ResponseEngines, SlowRunReproducesTheStaticRailDeflection) {
   o.speed_ms = units::KmhToMs(20);
   o.flexible_track = true;
   const auto r = vtsdm::SimulateTrackInput(veh, in, o);
-  ASSERT_EQ(r.status, "ok");
+  ASSERT_EQ(r.status, vtsdm::RunStatus::kOk);
   const double p0 = vtsdm::LinearisedVehicle(veh, o.speed_ms).static_wheel_load_n();
   const double over_fastener = vtsdm::StaticRailDeflection(o.track, p0, 0.0);
   const double mid_span = vtsdm::StaticRailDeflection(o.track, p0, 0.5 * o.track.fastener_spacing_m);

@@ -76,7 +76,7 @@ TEST(FlexibleTrack, P2ResonanceMatchesTheWheelOnTheTrackReceptance) {
   o.speed_ms = v;
   o.flexible_track = true;
   const auto r = vtsdm::SimulateTrackInput(veh, in, o);
-  ASSERT_EQ(r.status, "ok") << r.message;
+  ASSERT_EQ(r.status, vtsdm::RunStatus::kOk) << r.message;
   // Over the last 100 m: the largest unloading is the dynamic load's amplitude (plus the
   // fastener-passing ripple of about 0.02 P0, test below) over P0.
   const double unloading = *std::max_element(r.unloading_ratio.begin() + static_cast<long>(n - 2000), r.unloading_ratio.end());
@@ -98,7 +98,7 @@ TEST(FlexibleTrack, UnloadingOnTbt3352IsIndependentOfTimeStepAndRailElements) {
     o.newmark.dt_s = dt_s;
     o.track.rail_elements_per_span = elements;
     const auto r = vtsdm::SimulateTrackInput(veh, in, o);
-    EXPECT_EQ(r.status, "ok") << r.message;
+    EXPECT_EQ(r.status, vtsdm::RunStatus::kOk) << r.message;
     double max = 0, sq = 0;
     for (std::size_t k = i0; k < i1; ++k) {
       max = std::max(max, r.unloading_ratio[k]);
@@ -148,7 +148,7 @@ TEST(FlexibleTrack, SmallTimeStepsConvergeAndAgree) {
     o.flexible_track = flexible;
     o.newmark.dt_s = dt_s;
     const auto r = vtsdm::SimulateTrackInput(veh, in, o);
-    EXPECT_EQ(r.status, "ok") << (flexible ? "flexible" : "rigid") << " track, dt " << dt_s << " s: " << r.message;
+    EXPECT_EQ(r.status, vtsdm::RunStatus::kOk) << (flexible ? "flexible" : "rigid") << " track, dt " << dt_s << " s: " << r.message;
     EXPECT_EQ(r.not_converged_steps, 0);
     return *std::max_element(r.acc_z[0].begin(), r.acc_z[0].end(), [](double a, double b) { return std::abs(a) < std::abs(b); });
   };

@@ -159,7 +159,7 @@ TEST(SimulateInput, EachSegmentIsRunOnItsOwnAndMaximaLieInItsWindow) {
       EXPECT_GE(p->chainage_m, run.window_from_m);
       EXPECT_LE(p->chainage_m, run.window_to_m);
     }
-    EXPECT_EQ(run.status, "ok");
+    EXPECT_EQ(run.status, vtsdm::RunStatus::kOk);
   }
   // The same track gives the same answer in each segment (shifted by 2000 m = 18.2 waves of 110 m
   // and 87 of 23 m: not the same phase, so only the order of magnitude).

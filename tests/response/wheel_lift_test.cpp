@@ -109,7 +109,7 @@ TEST(WheelLift, ADipTheWheelsCannotFollowIsReportedAsLiftNotAsQOverPOfZero) {
     // spline between the 0.05 m samples, which rounds the dip's curvature step: seen 0.02 P0).
     const auto oracle = OneWheelOverDip(veh, 6e-3, o.speed_ms);
     const auto r = vtsdm::SimulateTrackInput(veh, Dip(6e-3), o);
-    ASSERT_EQ(r.status, "ok") << r.message;
+    ASSERT_EQ(r.status, vtsdm::RunStatus::kOk) << r.message;
     ASSERT_GT(oracle.p_min_n, 0.3 * p0);
     EXPECT_EQ(LiftOf(r, 0.05).total_s, 0);
     EXPECT_NEAR(*std::min_element(r.min_wheel_load_n.begin(), r.min_wheel_load_n.end()) / p0, oracle.p_min_n / p0, 0.1);
@@ -122,7 +122,7 @@ TEST(WheelLift, ADipTheWheelsCannotFollowIsReportedAsLiftNotAsQOverPOfZero) {
     // bogie frame, pulled down after its wheelsets, shortens a lift): seen 54 ms, 1.7 times.
     const auto oracle = OneWheelOverDip(veh, 16e-3, o.speed_ms);
     const auto r = vtsdm::SimulateTrackInput(veh, Dip(16e-3), o);
-    ASSERT_EQ(r.status, "ok") << r.message;
+    ASSERT_EQ(r.status, vtsdm::RunStatus::kOk) << r.message;
     ASSERT_GT(oracle.lift_s, 0.02);
     const Lift l = LiftOf(r, 0.05);
     EXPECT_EQ(*std::min_element(r.min_wheel_load_n.begin(), r.min_wheel_load_n.end()), 0);
@@ -140,7 +140,7 @@ TEST(WheelLift, ADipTheWheelsCannotFollowIsReportedAsLiftNotAsQOverPOfZero) {
     // centre) is 5 m past the dip: seen 79 ms, carbody centre from 90.6 to 115.6 m.
     o.flexible_track = true;
     const auto r = vtsdm::SimulateTrackInput(veh, Dip(20e-3), o);
-    ASSERT_EQ(r.status, "ok") << r.message;
+    ASSERT_EQ(r.status, vtsdm::RunStatus::kOk) << r.message;
     const Lift l = LiftOf(r, 0.05);
     EXPECT_EQ(*std::min_element(r.min_wheel_load_n.begin(), r.min_wheel_load_n.end()), 0);
     EXPECT_GT(l.total_s, 0.02);

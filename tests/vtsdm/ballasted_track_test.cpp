@@ -77,7 +77,7 @@ TEST(BallastedTrack, LevelTrackStaysQuietAcrossWindowShifts) {
   so.track = TrackParameters::BallastedZhai();
   so.record_every_s = 1.0;
   const auto r = SimulateSine(testing::Crh380(), SineExcitation{100.0, 0.0, 4, 0.0}, so);
-  EXPECT_EQ(r.status, "ok") << r.message;
+  EXPECT_EQ(r.status, vtsdm::RunStatus::kOk) << r.message;
   EXPECT_GT(r.window_shifts, 50);
   EXPECT_LT(r.max_carbody_acc_ms2, 1e-3);
   // The static wheel load (68.7 kN) on this track: about 0.8 mm, as StaticRailDeflection says

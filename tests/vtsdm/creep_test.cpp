@@ -76,7 +76,7 @@ TEST(Lateral, TimeDomainSteadyStateEqualsFrequencyResponse) {
   so.record_every_s = 1.0;
   SineExcitation s{150.0, 2e-3, 40, 0.0, Direction::kLateral};
   const auto r = SimulateSine(p, s, so);
-  ASSERT_EQ(r.status, "ok") << r.message;
+  ASSERT_EQ(r.status, vtsdm::RunStatus::kOk) << r.message;
   EXPECT_NEAR(r.max_carbody_acc_ms2 / (2e-3 * LateralAccelerationPerAmplitude(p, so.speed_ms, 150.0)), 1.0, 0.05);
 }
 

@@ -27,7 +27,7 @@ Maxima RunSine(Direction direction, double wavelength_m) {
   o.speed_ms = 350 / 3.6;
   o.record_every_s = o.newmark.dt_s;  // every step, as the summary's maxima
   const SimulationResult r = SimulateSine(Crh380(), sine, o);
-  EXPECT_EQ(r.status, "ok");
+  EXPECT_EQ(r.status, vtsdm::RunStatus::kOk);
   Maxima m;
   m.whole_unloading = r.max_unloading_ratio;
   for (const auto& s : r.history) {

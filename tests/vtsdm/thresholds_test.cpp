@@ -224,7 +224,7 @@ TEST(Thresholds, RunsThatLeaveTheModelAreNotUsed) {
     ASSERT_TRUE(inside || outside) << p.wavelength_m << " m: " << r.max_wheelset_lateral_m
                                    << " m, too close to the clearance for this test";
     EXPECT_EQ(p.used(), inside) << p.wavelength_m << " m";
-    EXPECT_EQ(r.status, inside ? "ok" : "outside_model") << p.wavelength_m << " m: " << r.message;
+    EXPECT_EQ(r.status, inside ? vtsdm::RunStatus::kOk : vtsdm::RunStatus::kOutsideModel) << p.wavelength_m << " m: " << r.message;
     EXPECT_EQ(p.status, r.status) << p.wavelength_m << " m";  // the sweep point says why it is not used
     if (!p.used()) {
       EXPECT_TRUE(std::isnan(p.a_max_ms2));
@@ -305,7 +305,7 @@ TEST(Thresholds, AHuntingVehicleLeavesTheModelWhateverNewtonDoes) {
   so.record_every_s = 1.0;
   for (double wavelength : {80.0, 160.0}) {
     const auto r = SimulateSine(vehicle, SineExcitation{wavelength, 2e-3, 4, 0.0, Direction::kLateral}, so);
-    EXPECT_EQ(r.status, "outside_model") << wavelength << " m: " << r.message;
+    EXPECT_EQ(r.status, vtsdm::RunStatus::kOutsideModel) << wavelength << " m: " << r.message;
     EXPECT_NE(r.message.find("beyond the flange clearance of 9.0 mm"), std::string::npos) << r.message;
     EXPECT_NE(r.message.find("the model has no flange contact"), std::string::npos) << r.message;
     EXPECT_FALSE(r.max_wheelset_lateral_m <= vehicle.flange_clearance_m);

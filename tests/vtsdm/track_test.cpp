@@ -26,7 +26,7 @@ double SineAmax(bool flexible, const TrackParameters& track, double lambda = 110
   so.track = track;
   so.record_every_s = 1.0;
   const auto r = SimulateSine(Crh380(), SineExcitation{lambda, 2e-3, waves, 0.0}, so);
-  EXPECT_EQ(r.status, "ok") << r.message;
+  EXPECT_EQ(r.status, vtsdm::RunStatus::kOk) << r.message;
   return r.max_carbody_acc_ms2;
 }
 
@@ -76,7 +76,7 @@ TEST(Track, LateralFlexibilityChangesLongWaveResponseOnlySlightly) {
   const double rigid = SimulateSine(Crh380(), s, so).max_carbody_acc_ms2;
   so.flexible_track = true;
   const auto r = SimulateSine(Crh380(), s, so);
-  ASSERT_EQ(r.status, "ok") << r.message;
+  ASSERT_EQ(r.status, vtsdm::RunStatus::kOk) << r.message;
   EXPECT_NEAR(r.max_carbody_acc_ms2 / rigid, 1.0, 0.01);
 }
 
@@ -110,7 +110,7 @@ TEST(Track, LevelTrackStaysQuietAcrossWindowShifts) {
   so.flexible_track = true;
   so.record_every_s = 1e-3;
   const auto r = SimulateSine(Crh380(), SineExcitation{200.0, 0.0, 4, 0.0}, so);
-  EXPECT_EQ(r.status, "ok");
+  EXPECT_EQ(r.status, vtsdm::RunStatus::kOk);
   EXPECT_GT(r.window_shifts, 100);
   EXPECT_LT(r.max_carbody_acc_ms2, 1e-3);
   double late = 0;
@@ -130,7 +130,7 @@ TEST(Track, PreparedTrackGivesTheSameRunAndRefusesAnotherTrack) {
   const auto own = SimulateSine(Crh380(), sine, o);
   o.prepared_track = PrepareTrack(o.track, o.newmark);
   const auto shared = SimulateSine(Crh380(), sine, o);
-  ASSERT_EQ(own.status, "ok");
+  ASSERT_EQ(own.status, vtsdm::RunStatus::kOk);
   EXPECT_EQ(shared.max_carbody_acc_ms2, own.max_carbody_acc_ms2);
   EXPECT_EQ(shared.min_wheel_load_n, own.min_wheel_load_n);
   EXPECT_EQ(shared.max_rail_deflection_m, own.max_rail_deflection_m);

@@ -94,7 +94,7 @@ TEST(Vehicle, TimeDomainSteadyStateEqualsFrequencyResponse) {
   so.speed_ms = v;
   so.record_every_s = 1.0;
   const auto r = SimulateSine(p, SineExcitation{150.0, amp, 40, 0.0}, so);
-  ASSERT_EQ(r.status, "ok") << r.message;
+  ASSERT_EQ(r.status, vtsdm::RunStatus::kOk) << r.message;
   EXPECT_NEAR(r.max_carbody_acc_ms2 / (amp * VerticalAccelerationPerAmplitude(p, v, 150.0)), 1.0, 0.01);
 }
 

@@ -60,7 +60,7 @@ void TimeEngine(benchmark::State& state, bool flexible) {
   double simulated = 0;
   for (auto _ : state) {
     const auto r = vtsdm::SimulateTrackInput(Crh380(), Tbt3352Track(), so);
-    if (r.status != "ok") state.SkipWithError(r.message.c_str());
+    if (!vtsdm::Usable(r.status)) state.SkipWithError(r.message.c_str());
     simulated += static_cast<double>(r.steps) * so.newmark.dt_s;
     benchmark::DoNotOptimize(r.acc_z[0].data());
   }

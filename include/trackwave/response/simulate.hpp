@@ -13,6 +13,7 @@
 #include "trackwave/response/input.hpp"
 #include "trackwave/vtsdm/dynamics.hpp"
 #include "trackwave/vtsdm/response_model.hpp"
+#include "trackwave/vtsdm/run_status.hpp"
 
 namespace trackwave::response {
 
@@ -32,7 +33,7 @@ struct SegmentRun {
   double window_from_m = 0, window_to_m = 0;
   double window_from_s = 0, window_to_s = 0;  ///< the same as running time from the segment's first sample
   long long samples = 0, bridged_samples = 0, bridged_in_window = 0;
-  std::string status = "ok";  ///< "ok", "outside_model" or "not_converged" (vtsdm::SimulationResult)
+  vtsdm::RunStatus status = vtsdm::RunStatus::kOk;  ///< the time engine's (vtsdm::SimulationResult)
   std::string message;
   long long steps = 0, not_converged_steps = 0;
   /// Over the window: largest magnitudes (min_wheel_load_n: the smallest value).

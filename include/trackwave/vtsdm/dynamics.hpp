@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "trackwave/vtsdm/newmark_options.hpp"
+#include "trackwave/vtsdm/run_status.hpp"
 #include "trackwave/vtsdm/track.hpp"
 #include "trackwave/vtsdm/vehicle.hpp"
 
@@ -111,10 +112,10 @@ struct SimulationSample {
 };
 
 struct SimulationResult {
-  /// "ok"; "outside_model" (a wheelset moved beyond the flange clearance relative to the track:
-  /// the model has no flange contact, docs/model.md "Range of validity"); or "not_converged"
+  /// ok; outside_model (a wheelset moved beyond the flange clearance relative to the track:
+  /// the model has no flange contact, docs/model.md "Range of validity"); or not_converged
   /// (a Newton iteration did not converge). The message says which wheelset, when and how far.
-  std::string status = "ok";
+  RunStatus status = RunStatus::kOk;
   std::string message;
   double max_carbody_acc_ms2 = 0;  ///< in the excitation's direction; sine: over the last 3 waves before the lead wheelset leaves it
   double max_carbody_acc_window_start_m = 0;

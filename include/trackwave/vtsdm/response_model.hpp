@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "trackwave/vtsdm/dynamics.hpp"
+#include "trackwave/vtsdm/run_status.hpp"
 #include "trackwave/vtsdm/vehicle.hpp"
 
 namespace trackwave::vtsdm {
@@ -49,7 +50,7 @@ struct ResponseSeries {
   /// h / v where its linear wheel load reaches 0, which it cannot model beyond). Q/P is over the
   /// wheels in contact.
   std::vector<double> wheel_lift_s;
-  std::string status = "ok";             ///< "ok", "outside_model" or "not_converged" (time engine)
+  RunStatus status = RunStatus::kOk;     ///< the time engine's (SimulationResult::status); frf: ok
   std::string message;
   long long steps = 0, not_converged_steps = 0;
 };
@@ -117,9 +118,9 @@ class LinearisedVehicle {
 
 /// The time engine. `options.sensors` is ignored (the bogie points are always recorded);
 /// options.lead_in_m is how far before u = 0 the leading wheelset starts, in static equilibrium
-/// on level track (the input is zero there). status as SimulationResult's: "outside_model"
+/// on level track (the input is zero there). status as SimulationResult's: outside_model
 /// when a wheelset left the flange clearance (or the state stopped being finite), else
-/// "not_converged" if any step was not.
+/// not_converged if any step was not.
 ResponseSeries SimulateTrackInput(const VehicleParameters& vehicle, const RailInput& input,
                                   const SimulationOptions& options);
 

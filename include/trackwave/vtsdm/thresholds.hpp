@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "trackwave/vtsdm/dynamics.hpp"
+#include "trackwave/vtsdm/run_status.hpp"
 
 namespace trackwave::vtsdm {
 
@@ -64,11 +65,11 @@ struct SweepPoint {
   double a_max_ms2;         ///< the protocol's value; NaN if not simulated or the run is not used
   double steady_a_max_ms2;  ///< the frequency response's steady amplitude at the sweep amplitude
   bool simulated = true;    ///< false: pruned (far below the peak), see ThresholdOptions
-  /// The run's status (SimulationResult): "ok"; "outside_model" (it left the model's range of
-  /// validity, docs/model.md) or "not_converged": the run is not used. "ok" when not simulated.
-  std::string status = "ok";
+  /// The run's status (SimulationResult): ok; outside_model (it left the model's range of
+  /// validity, docs/model.md) or not_converged: the run is not used. ok when not simulated.
+  RunStatus status = RunStatus::kOk;
   /// Simulated and ended ok: a candidate for the sensitive wavelength.
-  bool used() const { return simulated && status == "ok"; }
+  bool used() const { return simulated && Usable(status); }
 };
 
 struct ThresholdRowResult {
