@@ -314,9 +314,9 @@ class Pipeline {
   unsigned StepThreads() {
     std::lock_guard<std::mutex> lock(mutex_);
     const std::size_t end = std::min(files_.size(), taken_ + jobs_);
-    std::size_t busy = 0;
+    std::size_t busy = 0;  // at least 1: the calling file's own slot is not done
     for (std::size_t k = taken_; k < end; ++k) busy += slots_[k].done ? 0 : 1;
-    return static_cast<unsigned>(std::max<std::size_t>(1, cores_ / std::max<std::size_t>(1, busy)));  // busy >= 1: this file
+    return static_cast<unsigned>(std::max<std::size_t>(1, cores_ / std::max<std::size_t>(1, busy)));
   }
 
   void Publish(std::size_t index, Computed&& c, bool done) {
