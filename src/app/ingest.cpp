@@ -29,12 +29,30 @@ double MetaNumber(const TrackRecord& r, const char* key) {
 }  // namespace
 
 std::string ProfileConfigJson(const io::ReaderProfile& p) {
+  // Every field of the profile, so that a stored run says exactly how its file was read (the
+  // names follow the profile file's keys, docs/formats.md). Thread counts are not recorded:
+  // the result does not depend on them.
+  auto column = [](const io::ColumnRef& c) { return c.empty() ? nlohmann::json(nullptr) : nlohmann::json(c.Describe()); };
   nlohmann::json j;
   j["name"] = p.name;
   j["source"] = p.source;
   j["encoding"] = p.encoding;
   j["delimiter"] = std::string(1, p.delimiter);
-  j["chainage_format"] = static_cast<int>(p.chainage_format);
+  j["comment_prefix"] = p.comment_prefix;
+  j["header_line"] = p.header_line;
+  j["skip_lines"] = p.skip_lines;
+  j["extra_fields"] = p.extra_fields;
+  nlohmann::json preamble = nlohmann::json::array();
+  for (const auto& f : p.preamble) preamble.push_back({{"line", f.line}, {"field", f.field}, {"key", f.key}});
+  j["preamble"] = preamble;
+  j["chainage_format"] = io::ToString(p.chainage_format);
+  if (p.chainage_format == io::ChainageFormat::kKmAndMetres) {
+    j["chainage_km_column"] = column(p.chainage_km);
+    j["chainage_m_column"] = column(p.chainage_m);
+  } else {
+    j["chainage_column"] = column(p.chainage);
+  }
+  j["canonical_columns"] = p.canonical_columns;
   j["spacing_m"] = p.repair.spacing_m;
   j["max_gap_m"] = p.repair.max_gap_m;
   j["lateral_frame"] = p.repair.vehicle_frame ? "vehicle" : "track";
@@ -42,8 +60,9 @@ std::string ProfileConfigJson(const io::ReaderProfile& p) {
   nlohmann::json chans = nlohmann::json::array();
   for (const auto& m : p.channels)
     chans.push_back({{"channel", Info(m.channel).name}, {"column", m.column.Describe()}, {"unit", m.unit},
-                     {"to_si", m.to_si}});
+                     {"to_si", m.to_si}, {"optional", m.optional}});
   j["channels"] = chans;
+  j["metadata"] = p.metadata;  // the profile's defaults (the file's own values are in metadata_json)
   if (!p.date_from_filename.empty()) j["date_from_filename"] = p.date_from_filename;
   return j.dump();
 }

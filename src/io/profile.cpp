@@ -57,6 +57,20 @@ std::optional<double> UnitToSi(const std::string& unit) {
   return std::nullopt;
 }
 
+}  // namespace
+
+const char* ToString(ChainageFormat format) {
+  switch (format) {
+    case ChainageFormat::kMetres: return "m";
+    case ChainageFormat::kKilometres: return "km";
+    case ChainageFormat::kKmPlusM: return "km+m";
+    case ChainageFormat::kKmAndMetres: return "km,m";
+  }
+  return "m";
+}
+
+namespace {
+
 // Every key a profile may hold, per table; [metadata] is free-form. A key that is not here is
 // an error naming the nearest valid key (a misspelt key must not fall back to a default).
 struct TableKeys {

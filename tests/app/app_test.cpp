@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The use cases of trackwave::app, without the command line.
+#include <SQLiteCpp/SQLiteCpp.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <unistd.h>
 
 #include <cmath>
@@ -94,6 +96,36 @@ TEST_F(App, PrepareRunHashesLikeTheFileHashAndBadFilesStoreNothing) {
   const auto bad = Write("bad.csv", "chainage_m,ll_left_mm\n0,1\n0.25,2\nkm,3\n");
   EXPECT_THROW(IngestFile(db, bad, io::CanonicalProfile()), InputError);
   EXPECT_EQ(db.ListRuns().size(), 1u);
+}
+
+// The run's stored configuration is the whole profile it was read with: a GBK export with its
+// chainage in two columns says so, with the columns, its "no data" words and the text options.
+TEST_F(App, AStoredRunRecordsEveryFieldOfItsProfile) {
+  store::Database db(Db());
+  const auto profile = io::BuiltinProfileByName("cn-inspection-gbk");
+  const auto outcome =
+      IngestFile(db, std::string(TRACKWAVE_SOURCE_DIR) + "/sample_data/line_a_down_cn_gbk.csv", profile);
+  SQLite::Database raw(Db(), SQLite::OPEN_READONLY);
+  SQLite::Statement q(raw, "SELECT config_json FROM runs WHERE id = ?");
+  q.bind(1, static_cast<int64_t>(outcome.run_id));
+  ASSERT_TRUE(q.executeStep());
+  const auto j = nlohmann::json::parse(q.getColumn(0).getString());
+  EXPECT_EQ(j.at("name"), "cn-inspection-gbk");
+  EXPECT_EQ(j.at("encoding"), "gbk");
+  EXPECT_EQ(j.at("chainage_format"), "km,m");
+  EXPECT_EQ(j.at("chainage_km_column"), profile.chainage_km.Describe());
+  EXPECT_EQ(j.at("chainage_m_column"), profile.chainage_m.Describe());
+  EXPECT_FALSE(j.contains("chainage_column"));
+  EXPECT_EQ(j.at("comment_prefix"), "#");
+  EXPECT_EQ(j.at("header_line"), profile.header_line);
+  EXPECT_EQ(j.at("skip_lines"), profile.skip_lines);
+  EXPECT_EQ(j.at("extra_fields"), profile.extra_fields);
+  EXPECT_EQ(j.at("preamble").size(), profile.preamble.size());
+  EXPECT_EQ(j.at("missing_values"), profile.missing_values);
+  EXPECT_EQ(j.at("channels").size(), profile.channels.size());
+  EXPECT_TRUE(j.at("channels").at(0).contains("optional"));
+  EXPECT_EQ(j.at("metadata").size(), profile.metadata.size());
+  EXPECT_EQ(j.at("lateral_frame"), "vehicle");
 }
 
 TEST_F(App, ThresholdTableIsReusedOnlyForTheSameContent) {

@@ -33,6 +33,8 @@ enum class ChainageFormat {
   kKmPlusM,      ///< one column "130+0100.25" (km + m)
   kKmAndMetres,  ///< a kilometre column plus a metre column
 };
+/// The profile file's name of a format (`[chainage] format`): "m", "km", "km+m" or "km,m".
+const char* ToString(ChainageFormat format);
 
 /// How the rows of a validated record are repaired.
 struct RepairOptions {
