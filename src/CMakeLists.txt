@@ -37,13 +37,13 @@ trackwave_module(compare
 
 # Measured geometry as model input, the two response engines, comfort and section scoring.
 trackwave_module(response
-  SOURCES response/input.cpp response/frf_engine.cpp response/comfort.cpp response/scoring.cpp response/simulate.cpp
+  SOURCES response/input.cpp response/frf_engine.cpp response/comfort.cpp response/scoring.cpp response/simulate.cpp response/section_status.cpp
   DEPS trackwave::scoring trackwave::dsp trackwave::vtsdm fmt::fmt)
 
 # The HTML report: pure rendering of gathered data into one self-contained file.
 trackwave_module(report
   SOURCES report/html.cpp report/svg.cpp
-  DEPS trackwave::compare trackwave::scoring trackwave::dsp fmt::fmt)
+  DEPS trackwave::response trackwave::compare trackwave::scoring trackwave::dsp fmt::fmt)
 
 # A schema script is identified by its number (docs/schema.md): two scripts with one number fail the build.
 file(GLOB schema_scripts CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/db/[0-9][0-9][0-9]_*.sql")

@@ -9,7 +9,7 @@ trackwave_test(dsp_test
   LIBS trackwave::dsp)
 trackwave_test(scoring_test SOURCES scoring/analysis_test.cpp scoring/tables_test.cpp LIBS trackwave::scoring)
 trackwave_test(compare_test SOURCES compare/alignment_test.cpp compare/trend_test.cpp LIBS trackwave::compare trackwave::io)
-trackwave_test(store_test SOURCES store/database_test.cpp store/schema_test.cpp store/sample_codec_test.cpp LIBS trackwave::store SQLiteCpp)
+trackwave_test(store_test SOURCES store/database_test.cpp store/schema_test.cpp store/sample_codec_test.cpp store/section_status_column_test.cpp LIBS trackwave::store SQLiteCpp)
 target_include_directories(store_test PRIVATE ${PROJECT_SOURCE_DIR}/src/store)  # schema.hpp, private to the store
 trackwave_test(app_test SOURCES app/app_test.cpp app/batch_test.cpp app/merge_test.cpp LIBS trackwave::app)
 trackwave_test(cli_test SOURCES cli/cli_test.cpp LIBS trackwave::store)
@@ -43,7 +43,7 @@ trackwave_test(params_test SOURCES params/parameter_files_test.cpp LIBS trackwav
 trackwave_test(response_test SOURCES response/engines_test.cpp response/frf_engine_test.cpp response/flexible_unloading_test.cpp response/wheel_lift_test.cpp LIBS trackwave::response trackwave::params trackwave::io)
 target_include_directories(response_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/vtsdm)
 # Measured input, comfort and section scoring (issue 7 sections 1 and 3).
-trackwave_test(response_scoring_test SOURCES response/simulate_input_test.cpp response/comfort_test.cpp response/scoring_test.cpp response/wheel_band_test.cpp LIBS trackwave::response trackwave::params trackwave::io)
+trackwave_test(response_scoring_test SOURCES response/simulate_input_test.cpp response/comfort_test.cpp response/scoring_test.cpp response/wheel_band_test.cpp response/section_status_test.cpp LIBS trackwave::response trackwave::params trackwave::io)
 trackwave_test(simulate_cli_test SOURCES cli/simulate_cli_test.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(simulate_cli_test trackwave)
 target_compile_definitions(simulate_cli_test PRIVATE TRACKWAVE_EXE="$<TARGET_FILE:trackwave>")

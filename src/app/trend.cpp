@@ -111,7 +111,7 @@ TrendResult ComputeTrend(const store::Database& db, const TrendRequest& req) {
     if (acceleration) {
       for (const auto& s : response->sections) {
         const double v = lateral ? s.max_acc_y_ms2[0] : s.max_acc_z_ms2[0];
-        if (s.status != "scored" || s.valid_fraction < kMinValidFraction || !std::isfinite(v)) continue;
+        if (s.status != response::SectionStatus::kScored || s.valid_fraction < kMinValidFraction || !std::isfinite(v)) continue;
         auto& acc = place(s.section_start_m, s.section_end_m);
         acc.peak = std::max(acc.peak, v);
         acc.limit = lateral ? response->allowable_y_ms2 : response->allowable_z_ms2;

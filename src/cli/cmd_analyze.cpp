@@ -71,7 +71,7 @@ nlohmann::json ResponseMaximaJson(const response::ResponseAnalysis& r) {
     }
   };
   for (const auto& s : r.sections) {
-    if (s.status != "scored") continue;
+    if (s.status != response::SectionStatus::kScored) continue;
     for (int q = 0; q < 6; ++q)
       if (std::isfinite(value(q, s)) && (!worst[q] || value(q, s) > value(q, *worst[q]))) worst[q] = &s;
   }
@@ -97,7 +97,7 @@ nlohmann::json ResponseMaximaJson(const response::ResponseAnalysis& r) {
   const response::SectionResponse* lift = nullptr;
   bool any = false;
   for (const auto& s : r.sections) {
-    if (s.status != "scored") continue;
+    if (s.status != response::SectionStatus::kScored) continue;
     any = true;
     if (s.wheel_lift_s > 0 && (!lift || s.wheel_lift_s > lift->wheel_lift_s)) lift = &s;
   }
@@ -214,8 +214,8 @@ int RunAnalyze(const std::vector<std::string>& args, Context& ctx) {
       std::map<std::string, int> by_status;
       int lifted = 0;
       for (const auto& s : r.sections) {
-        ++by_status[s.status];
-        lifted += s.status == "scored" && s.wheel_lift_s > 0;
+        ++by_status[ToString(s.status)];  // keyed by the text: JSON's key order
+        lifted += s.status == response::SectionStatus::kScored && s.wheel_lift_s > 0;
       }
       const nlohmann::json maxima = ResponseMaximaJson(r);
       rj = {{"engine", r.engine}, {"vehicle", r.vehicle}, {"track", r.track},
@@ -244,7 +244,7 @@ int RunAnalyze(const std::vector<std::string>& args, Context& ctx) {
       if (o.response) {
         const auto& r = *o.response;
         int scored = 0;
-        for (const auto& s : r.sections) scored += s.status == "scored";
+        for (const auto& s : r.sections) scored += s.status == response::SectionStatus::kScored;
         ctx.out << fmt::format("run {}: response of {} ({} engine, {} track, {} band, wheel-rail outputs {}, travel {}): "
                                "{} of {} sections scored, {} findings (allowable {:.2f} / {:.2f} m/s2); `trackwave "
                                "sections` lists them\n",

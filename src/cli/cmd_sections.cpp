@@ -69,13 +69,13 @@ int RunSections(const std::vector<std::string>& args, Context& ctx) {
     if (config.is_object() && config.contains("wheel_band_m")) wheel_band = config["wheel_band_m"];
   }
   auto response_json = [&](const response::SectionResponse& s) {
-    const bool ok = s.status == "scored";
+    const bool ok = s.status == response::SectionStatus::kScored;
     auto v = [&](double x) { return ok ? Num(x) : nlohmann::json(); };
     return nlohmann::json{{"engine", s.engine},
                           {"band_m", {response->band_min_m, response->band_max_m}},
                           {"wheel_band_m", wheel_band},
                           {"vehicle", response->vehicle},
-                          {"status", s.status},
+                          {"status", ToString(s.status)},
                           {"reason", s.reason},
                           {"window_m", ok ? nlohmann::json{s.window_start_m, s.window_end_m} : nlohmann::json()},
                           {"max_acc_z_ms2", v(s.max_acc_z_ms2[0])},
@@ -131,7 +131,7 @@ int RunSections(const std::vector<std::string>& args, Context& ctx) {
   if (response)
     for (const auto& s : response->sections) {
       has_measured = has_measured || s.measured_max_acc_z_ms2.has_value();
-      has_lift = has_lift || (s.status == "scored" && s.wheel_lift_s > 0);
+      has_lift = has_lift || (s.status == response::SectionStatus::kScored && s.wheel_lift_s > 0);
     }
   if (csv)
     ctx.out << "section_start_m,section_end_m,speed_kmh,valid_fraction,response_status,max_acc_z_ms2,max_acc_z_chainage_m,"
@@ -156,20 +156,20 @@ int RunSections(const std::vector<std::string>& args, Context& ctx) {
   }
   for (const auto& [k, r] : rows) {
     const auto* s = r.response;
-    const bool ok = s && s->status == "scored";
+    const bool ok = s && s->status == response::SectionStatus::kScored;
     auto x = [&](double v, const char* f = "{:.3f}") { return ok ? Cell(v, f) : std::string(); };
     const std::string measured = ok && s->measured_max_acc_z_ms2 ? Cell(*s->measured_max_acc_z_ms2) : "";
     const std::string corr = ok && s->measured_corr_z ? Cell(*s->measured_corr_z) : "";
     if (csv)
       ctx.out << fmt::format("{},{},{},{:.3f},{},{},{},{},{},{},{},{},{},{}\n", r.start, r.end,
-                             Cell(units::MsToKmh(r.speed_ms), "{:.0f}"), r.valid, s ? s->status : "",
+                             Cell(units::MsToKmh(r.speed_ms), "{:.0f}"), r.valid, s ? ToString(s->status) : "",
                              x(s ? s->max_acc_z_ms2[0] : 0), x(s ? s->max_acc_z_chainage_m[0] : 0, "{:.2f}"),
                              x(s ? s->max_acc_y_ms2[0] : 0), x(s ? s->sperling_wz_z : 0, "{:.2f}"),
                              x(s ? s->sperling_wz_y : 0, "{:.2f}"), x(s ? s->max_unloading_ratio : 0), measured,
                              s ? scoring::SeverityName(s->severity) : "", corr);
     else
       ctx.out << fmt::format("{:>10.0f} {:>10.0f} {:>6} {:>5.2f} {:>13} {:>7} {:>11} {:>7} {:>6} {:>6} {:>6} {:>8}", r.start,
-                             r.end, Cell(units::MsToKmh(r.speed_ms), "{:.0f}"), r.valid, s ? s->status : "-",
+                             r.end, Cell(units::MsToKmh(r.speed_ms), "{:.0f}"), r.valid, s ? ToString(s->status) : "-",
                              x(s ? s->max_acc_z_ms2[0] : 0), x(s ? s->max_acc_z_chainage_m[0] : 0, "{:.1f}"),
                              x(s ? s->max_acc_y_ms2[0] : 0), x(s ? s->sperling_wz_z : 0, "{:.2f}"),
                              x(s ? s->sperling_wz_y : 0, "{:.2f}"), x(s ? s->max_unloading_ratio : 0),

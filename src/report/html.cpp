@@ -372,10 +372,10 @@ std::string RenderHtml(const ReportInput& in) {
   if (in.response) {
     const auto& r = *in.response;
     std::size_t scored = 0;
-    std::map<std::string, int> unscored;  // by status: outside_model and not_converged apart
+    std::map<std::string, int> unscored;  // by status text (in its order): outside_model and not_converged apart
     for (const auto& sr : r.sections) {
-      scored += sr.status == "scored";
-      if (sr.status != "scored") ++unscored[sr.status];
+      scored += sr.status == response::SectionStatus::kScored;
+      if (sr.status != response::SectionStatus::kScored) ++unscored[ToString(sr.status)];
     }
     std::string why;
     for (const auto& [status, count] : unscored)
@@ -597,7 +597,7 @@ std::string RenderHtml(const ReportInput& in) {
       const auto& r = *in.response;
       for (const auto& sr : r.sections)
         if (f.chainage_m >= sr.section_start_m && f.chainage_m < sr.section_end_m) {
-          if (sr.status == "scored")
+          if (sr.status == response::SectionStatus::kScored)
             h += fmt::format("<p>Predicted carbody acceleration in this section ({}, {} engine, {:.0f} km/h): vertical "
                              "<b>{:.2f} m/s&sup2;</b> (allowable {:.2f}), lateral <b>{:.2f} m/s&sup2;</b> (allowable "
                              "{:.2f}), Sperling Wz {:.2f}.</p>\n",
@@ -605,7 +605,7 @@ std::string RenderHtml(const ReportInput& in) {
                              sr.max_acc_y_ms2, r.allowable_y_ms2, sr.sperling_wz_z);
           else
             h += fmt::format("<p>Predicted carbody acceleration: this section was not scored ({}).</p>\n",
-                             Escape(sr.status));
+                             Escape(ToString(sr.status)));
         }
       Plot a = AccelerationPlot(r, x0, x1, kWide, 230);
       boundaries(a);

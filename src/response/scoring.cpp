@@ -301,7 +301,7 @@ ResponseAnalysis ScoreResponse(const TrackRecord& record, const ResponseOptions&
   // (Newton), counted apart; the run's message is the reason.
   auto unscored_by_model = [&](SectionResponse& sr, vtsdm::RunStatus status, const std::string& message) {
     const bool outside = status == vtsdm::RunStatus::kOutsideModel;
-    sr.status = outside ? "outside_model" : "not_converged";
+    sr.status = outside ? SectionStatus::kOutsideModel : SectionStatus::kNotConverged;
     sr.reason = "time engine: " + message;
     ++(outside ? out.outside_model_sections : out.not_converged_sections);
     out.sections.push_back(sr);
@@ -325,25 +325,25 @@ ResponseAnalysis ScoreResponse(const TrackRecord& record, const ResponseOptions&
     sr.valid_fraction = std::min(1.0, static_cast<double>(scored_samples) / expected);
     if (sr.valid_fraction < options.sections.min_valid_fraction || !best) {
       if (in_lead_in[k] > 0 || in_lead_out[k] > 0) {
-        sr.status = in_lead_in[k] >= in_lead_out[k] ? "lead_in" : "lead_out";
+        sr.status = in_lead_in[k] >= in_lead_out[k] ? SectionStatus::kLeadIn : SectionStatus::kLeadOut;
         sr.reason = fmt::format(
             "{:.0f} % of the section lies in the {} ({}), {:.0f} % outside it (at least {:.0f} % needed)",
             100.0 * static_cast<double>(std::max(in_lead_in[k], in_lead_out[k])) / expected,
-            sr.status == "lead_in" ? "lead-in" : "lead-out",
-            sr.status == "lead_in"
+            sr.status == SectionStatus::kLeadIn ? "lead-in" : "lead-out",
+            sr.status == SectionStatus::kLeadIn
                 ? fmt::format("{:g} m taper and {:.0f} m for the {} ({:.2f} Hz, damping {:.3f}) to build up", out.lead_in_m,
                               out.settle_m, settling.mode, settling.frequency_hz, settling.damping_ratio)
                 : fmt::format("{:g} m taper", out.lead_in_m),
             100 * sr.valid_fraction, 100 * options.sections.min_valid_fraction);
       } else {
-        sr.status = "no_data";
+        sr.status = SectionStatus::kNoData;
         sr.reason = "no model input in this section (gap, short segment or outside the run)";
       }
       out.sections.push_back(sr);
       continue;
     }
     if (std::isnan(sr.speed_ms)) {
-      sr.status = "no_speed";
+      sr.status = SectionStatus::kNoSpeed;
       sr.reason = "no speed: give --line-speeds, --line-speed-kmh or a run with a speed channel";
       out.sections.push_back(sr);
       continue;
@@ -358,7 +358,7 @@ ResponseAnalysis ScoreResponse(const TrackRecord& record, const ResponseOptions&
       unscored_by_model(sr, r.status, r.message);
       continue;
     }
-    sr.status = "scored";
+    sr.status = SectionStatus::kScored;
     fill_section(sr, ps, r, best->k0, best->k1);
     ++speed_use[sr.speed_ms];
     // auto: the time engine for the sections at or above the watch level.
@@ -432,7 +432,7 @@ ResponseAnalysis ScoreResponse(const TrackRecord& record, const ResponseOptions&
     long long lifted = 0;
     const SectionResponse* longest = nullptr;
     for (const auto& s : out.sections)
-      if (s.status == "scored" && s.wheel_lift_s > 0) {
+      if (s.status == SectionStatus::kScored && s.wheel_lift_s > 0) {
         ++lifted;
         if (!longest || s.wheel_lift_s > longest->wheel_lift_s) longest = &s;
       }

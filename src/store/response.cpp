@@ -11,8 +11,10 @@
 #include "findings_rows.hpp"
 #include "savepoint.hpp"
 #include "sqlite_error.hpp"
+#include "trackwave/core/error.hpp"
 #include "trackwave/core/units.hpp"
 #include "trackwave/core/version.hpp"
+#include "trackwave/response/section_status.hpp"
 #include "trackwave/store/database.hpp"
 
 namespace trackwave::store {
@@ -46,6 +48,19 @@ constexpr const char* kSectionColumns =
     "wd_rms_y_ms2, max_unloading_ratio, max_q_over_p, min_wheel_load_kn, max_rail_deflection_mm, frf_max_acc_z_ms2, "
     "measured_max_acc_z_ms2, measured_max_acc_y_ms2, measured_corr_z, measured_corr_y, ratio_z, ratio_y, severity, "
     "n_mv, a_zp95_wb_ms2, a_yp95_wd_ms2, n_mv_reason, wheel_lift_s";
+
+// section_responses.status as stored: one of the SectionStatus texts, else the row is damaged
+// (never read as some default).
+response::SectionStatus SectionStatusColumn(const std::string& path, long long row_id, const std::string& text) {
+  if (const auto s = response::ParseSectionStatus(text)) return *s;
+  std::string known;
+  for (auto s : response::kSectionStatuses)
+    known += fmt::format("{}{}", known.empty() ? "" : ", ", response::ToString(s));
+  throw StorageError(fmt::format("{}: table section_responses, row id {}: column status is damaged (unknown section "
+                                 "status \"{}\", expected one of {}); re-create the row (re-analyse the run) or "
+                                 "restore the database from a backup",
+                                 path, row_id, text, known));
+}
 }  // namespace
 
 long long Database::StoreResponse(long long analysis_id, long long run_id, const response::ResponseAnalysis& r,
@@ -88,14 +103,14 @@ long long Database::StoreResponse(long long analysis_id, long long run_id, const
     SQLite::Statement sec(*db_, fmt::format("INSERT INTO section_responses (response_id, {}) VALUES (?{})",
                                             kSectionColumns, marks));
     for (const auto& s : r.sections) {
-      const bool scored = s.status == "scored";
+      const bool scored = s.status == response::SectionStatus::kScored;
       auto val = [&](double v) { return scored ? v : kNaN; };
       int c = 1;
       sec.bind(c++, static_cast<int64_t>(rid));
       sec.bind(c++, s.section_start_m);
       sec.bind(c++, s.section_end_m);
       Real(sec, c++, units::MsToKmh(s.speed_ms));
-      sec.bind(c++, s.status);
+      sec.bind(c++, response::ToString(s.status));
       sec.bind(c++, s.reason);
       sec.bind(c++, s.engine);
       Real(sec, c++, val(s.window_start_m));
@@ -184,16 +199,17 @@ std::optional<StoredResponse> Database::LoadResponse(long long run_id) const {
     s.allowable_y_ms2 = q.getColumn(12).getDouble();
     s.config_json = q.getColumn(13).getString();
     s.warnings_json = q.getColumn(14).getString();
-    SQLite::Statement sq(*db_, fmt::format("SELECT {} FROM section_responses WHERE response_id = ? ORDER BY "
+    SQLite::Statement sq(*db_, fmt::format("SELECT rowid, {} FROM section_responses WHERE response_id = ? ORDER BY "
                                            "section_start_m", kSectionColumns));
     sq.bind(1, static_cast<int64_t>(s.id));
     while (sq.executeStep()) {
       response::SectionResponse x;
-      int c = 0;
+      const long long row_id = sq.getColumn(0).getInt64();
+      int c = 1;
       x.section_start_m = sq.getColumn(c++).getDouble();
       x.section_end_m = sq.getColumn(c++).getDouble();
       x.speed_ms = units::KmhToMs(Real(sq.getColumn(c++)));
-      x.status = sq.getColumn(c++).getString();
+      x.status = SectionStatusColumn(path_, row_id, sq.getColumn(c++).getString());
       x.reason = sq.getColumn(c++).getString();
       x.engine = sq.getColumn(c++).getString();
       x.window_start_m = Real(sq.getColumn(c++));

@@ -13,7 +13,7 @@ const char* ToString(RunStatus s) {
 }
 
 std::optional<RunStatus> ParseRunStatus(std::string_view text) {
-  for (RunStatus s : {RunStatus::kOk, RunStatus::kOutsideModel, RunStatus::kNotConverged})
+  for (RunStatus s : kRunStatuses)
     if (text == ToString(s)) return s;
   return std::nullopt;
 }

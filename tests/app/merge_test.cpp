@@ -154,7 +154,7 @@ TEST_F(Merge, ResponseScoringsComeAlongWithTheirRuns) {
     ASSERT_FALSE(here->sections.empty());
     for (std::size_t k = 0; k < here->sections.size(); ++k) {
       EXPECT_EQ(here->sections[k].status, there->sections[k].status);
-      if (there->sections[k].status == "scored") {
+      if (there->sections[k].status == response::SectionStatus::kScored) {
         EXPECT_EQ(here->sections[k].max_acc_z_ms2[0], there->sections[k].max_acc_z_ms2[0]);
       }
     }

@@ -67,7 +67,7 @@ TEST(ResponseScoring, AutoRerunsExactlyTheWatchSectionsWithTheTimeEngine) {
     const auto& f = frf.sections[k];
     const auto& t = time.sections[k];
     ASSERT_EQ(a.status, f.status) << a.section_start_m;
-    if (a.status != "scored") continue;
+    if (a.status != SectionStatus::kScored) continue;
     ++scored;
     if (f.severity > 0) {
       ++rerun;
@@ -96,7 +96,7 @@ TEST(ResponseScoring, AutoRerunsExactlyTheWatchSectionsWithTheTimeEngine) {
   EXPECT_LE(rerun, scored - 5);
   EXPECT_EQ(aut.findings.size(), static_cast<std::size_t>(rerun) - static_cast<std::size_t>(std::count_if(
                                       aut.sections.begin(), aut.sections.end(),
-                                      [](const SectionResponse& s) { return s.status == "scored" && s.severity == 0 && s.frf_max_acc_z_ms2 > 0; })));
+                                      [](const SectionResponse& s) { return s.status == SectionStatus::kScored && s.severity == 0 && s.frf_max_acc_z_ms2 > 0; })));
 }
 
 TEST(ResponseScoring, MeasuredCarbodyAccelerationIsComparedWithThePrediction) {
@@ -111,7 +111,7 @@ TEST(ResponseScoring, MeasuredCarbodyAccelerationIsComparedWithThePrediction) {
   const auto known = ScoreResponse(r, Options(Engine::kFrf, false));
   int checked = 0;
   for (const auto& s : known.sections) {
-    if (s.status != "scored") {
+    if (s.status != SectionStatus::kScored) {
       EXPECT_FALSE(s.measured_max_acc_z_ms2.has_value());
       continue;
     }
@@ -131,7 +131,7 @@ TEST(ResponseScoring, MeasuredCarbodyAccelerationIsComparedWithThePrediction) {
     for (std::size_t i = 0; i < n; ++i) acc[i] = sign * series.acc_z_ms2[i];
     const auto m = ScoreResponse(r, Options(Engine::kFrf, false));
     for (const auto& s : m.sections) {
-      if (s.status != "scored") continue;
+      if (s.status != SectionStatus::kScored) continue;
       ASSERT_TRUE(s.measured_max_acc_z_ms2 && s.measured_corr_z) << s.section_start_m;
       EXPECT_NEAR(*s.measured_max_acc_z_ms2, 0.5 * s.max_acc_z_ms2[0], 0.03 * 0.5 * s.max_acc_z_ms2[0])
           << s.section_start_m;
@@ -147,7 +147,7 @@ TEST(ResponseScoring, MeanComfortIsGivenWhereTheSectionHoldsFiveMinutes) {
   const TrackRecord r = DefectRecord();
   const auto short_sections = ScoreResponse(r, Options(Engine::kFrf, false));
   for (const auto& s : short_sections.sections) {
-    if (s.status != "scored") continue;
+    if (s.status != SectionStatus::kScored) continue;
     EXPECT_TRUE(std::isnan(s.n_mv));
     EXPECT_NE(s.n_mv_reason.find("needs 300 s"), std::string::npos) << s.n_mv_reason;
   }
@@ -171,7 +171,7 @@ TEST(ResponseScoring, MeanComfortIsGivenWhereTheSectionHoldsFiveMinutes) {
   const auto a = ScoreResponse(longer, o);
   ASSERT_FALSE(a.sections.empty());
   const auto& s = a.sections[0];
-  ASSERT_EQ(s.status, "scored") << s.reason;
+  ASSERT_EQ(s.status, SectionStatus::kScored) << s.reason;
   ASSERT_TRUE(std::isfinite(s.n_mv)) << s.n_mv_reason;
   EXPECT_DOUBLE_EQ(s.n_mv, 6 * std::hypot(s.a_zp95_ms2, s.a_yp95_ms2));
   // Steady sinusoids of whole periods in 5 s: every 5-s value equals the section's weighted
@@ -232,7 +232,7 @@ TEST(ResponseScoring, FirstScoredSectionAfterALeadInReadsAsTheTrackFurtherOn) {
     std::vector<double> rest;
     const SectionResponse* first = nullptr;
     for (const auto& s : b.sections)
-      if (s.status == "scored" && s.valid_fraction == 1.0) {
+      if (s.status == SectionStatus::kScored && s.valid_fraction == 1.0) {
         if (!first) first = &s;
         else rest.push_back(s.max_acc_z_ms2[0]);
       }
@@ -241,7 +241,7 @@ TEST(ResponseScoring, FirstScoredSectionAfterALeadInReadsAsTheTrackFurtherOn) {
     const SectionResponse* same = nullptr;
     for (const auto& s : a.sections)
       if (s.section_start_m == first->section_start_m) same = &s;
-    ASSERT_TRUE(same && same->status == "scored");
+    ASSERT_TRUE(same && same->status == SectionStatus::kScored);
     const double ratio = first->max_acc_z_ms2[0] / same->max_acc_z_ms2[0];
     std::nth_element(rest.begin(), rest.begin() + static_cast<long>(rest.size() / 2), rest.end());
     const double to_median = first->max_acc_z_ms2[0] / rest[rest.size() / 2];
@@ -272,9 +272,9 @@ TEST(ResponseScoring, SectionsWhoseRunLeftTheModelAreMarkedOutsideModelNotNotCon
     const auto a = ScoreResponse(r, o);
     long long outside = 0, scored = 0;
     for (const auto& s : a.sections) {
-      EXPECT_NE(s.status, "not_converged") << s.section_start_m << ": " << s.reason;
-      if (s.status == "scored") ++scored;
-      if (s.status != "outside_model") continue;
+      EXPECT_NE(s.status, SectionStatus::kNotConverged) << s.section_start_m << ": " << s.reason;
+      if (s.status == SectionStatus::kScored) ++scored;
+      if (s.status != SectionStatus::kOutsideModel) continue;
       ++outside;
       EXPECT_EQ(s.reason.rfind("time engine: wheelset ", 0), 0u) << s.reason;
       EXPECT_NE(s.reason.find("beyond the flange clearance of 0.0 mm"), std::string::npos) << s.reason;
@@ -300,8 +300,8 @@ TEST(ResponseScoring, SectionsWhoseRunLeftTheModelAreMarkedOutsideModelNotNotCon
   const auto a = ScoreResponse(r, o);
   long long not_converged = 0;
   for (const auto& s : a.sections) {
-    EXPECT_NE(s.status, "outside_model") << s.section_start_m << ": " << s.reason;
-    not_converged += s.status == "not_converged";
+    EXPECT_NE(s.status, SectionStatus::kOutsideModel) << s.section_start_m << ": " << s.reason;
+    not_converged += s.status == SectionStatus::kNotConverged;
   }
   EXPECT_GE(not_converged, 5);
   EXPECT_EQ(a.not_converged_sections, not_converged);

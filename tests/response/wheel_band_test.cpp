@@ -39,7 +39,7 @@ struct WheelSummary {
 WheelSummary Summarise(const ResponseAnalysis& a) {
   WheelSummary s;
   for (const auto& r : a.sections) {
-    if (r.status != "scored") continue;
+    if (r.status != SectionStatus::kScored) continue;
     ++s.scored;
     s.lifted += r.wheel_lift_s > 0;
     s.unloading = std::max(s.unloading, r.max_unloading_ratio);

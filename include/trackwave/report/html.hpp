@@ -11,6 +11,7 @@
 
 #include "trackwave/compare/trend.hpp"
 #include "trackwave/core/record.hpp"
+#include "trackwave/response/section_status.hpp"
 #include "trackwave/scoring/analysis.hpp"
 #include "trackwave/scoring/tables.hpp"
 
@@ -39,7 +40,7 @@ struct ReportResponse {
   double allowable_z_ms2 = 0, allowable_y_ms2 = 0;
   struct Section {
     double section_start_m = 0, section_end_m = 0;
-    std::string status;  ///< "scored", or why not (lead_in, no_data, ...)
+    response::SectionStatus status = response::SectionStatus::kNoData;  ///< scored, or why not
     double speed_kmh = 0;
     double max_acc_z_ms2 = 0, max_acc_y_ms2 = 0;  ///< carbody centre; NaN when not scored
     double sperling_wz_z = 0;

@@ -10,6 +10,7 @@
 
 #include "trackwave/core/record.hpp"
 #include "trackwave/response/input.hpp"
+#include "trackwave/response/section_status.hpp"
 #include "trackwave/scoring/analysis.hpp"
 #include "trackwave/vtsdm/dynamics.hpp"
 #include "trackwave/vtsdm/track.hpp"
@@ -46,12 +47,12 @@ struct ResponseOptions {
 struct SectionResponse {
   double section_start_m = 0, section_end_m = 0;
   double speed_ms = 0;                 ///< the speed the model ran at (rounded); NaN if none
-  /// "scored"; or not scored: "lead_in" / "lead_out" (inside a segment's taper), "no_data",
-  /// "no_speed", "outside_model" (the time engine's run left the model's range of validity:
-  /// a wheelset beyond the flange clearance or a non-finite state), "not_converged" (time-engine
-  /// steps did not converge).
-  std::string status = "no_data";
-  std::string reason;                  ///< why it is not scored
+  /// scored; or not scored: lead_in / lead_out (inside a segment's taper), no_data, no_speed,
+  /// outside_model (the time engine's run left the model's range of validity: a wheelset beyond
+  /// the flange clearance or a non-finite state), not_converged (time-engine steps did not
+  /// converge). section_status.hpp.
+  SectionStatus status = SectionStatus::kNoData;
+  std::string reason;                  ///< why it is not scored (free text for people: not an enum)
   std::string engine;                  ///< "frf" or "time" (auto: the one whose values these are)
   double window_start_m = 0, window_end_m = 0;  ///< chainage range the maxima are taken over
   double valid_fraction = 0;           ///< share of the section's samples in the scored window
@@ -98,8 +99,8 @@ struct ResponseAnalysis {
   std::vector<scoring::Finding> findings;  ///< kind "response"; value_m/limit_m hold m/s^2 here
   std::vector<SegmentSeries> series;       ///< at the most common section speed
   std::vector<std::string> warnings;
-  long long outside_model_sections = 0;   ///< sections with status "outside_model"
-  long long not_converged_sections = 0;   ///< sections with status "not_converged"
+  long long outside_model_sections = 0;   ///< sections with status outside_model
+  long long not_converged_sections = 0;   ///< sections with status not_converged
 };
 
 ResponseAnalysis ScoreResponse(const TrackRecord& record, const ResponseOptions& options);

@@ -15,6 +15,7 @@ namespace trackwave::vtsdm {
 /// "not_converged"  a Newton iteration did not converge within NewmarkOptions::max_iterations
 /// The message beside the status (SimulationResult::message) says which wheelset, when, how far.
 enum class RunStatus { kOk, kOutsideModel, kNotConverged };
+inline constexpr RunStatus kRunStatuses[] = {RunStatus::kOk, RunStatus::kOutsideModel, RunStatus::kNotConverged};
 
 /// Whether the run's values can be used: only an ok run's.
 constexpr bool Usable(RunStatus s) { return s == RunStatus::kOk; }
