@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
+#include "trackwave/core/numbers.hpp"
 #include "trackwave/core/trace.hpp"
 #include "trackwave/app/ingest.hpp"
 
@@ -19,11 +20,8 @@ namespace {
 double MetaNumber(const TrackRecord& r, const char* key) {
   auto it = r.metadata.find(key);
   if (it == r.metadata.end()) return 0.0;
-  try {
-    return std::stod(it->second);
-  } catch (const std::exception&) {
-    throw InputError(fmt::format("metadata {} = \"{}\": expected a number of metres", key, it->second));
-  }
+  if (const auto v = ParseReal(it->second)) return *v;
+  throw InputError(fmt::format("metadata {} = \"{}\": expected a number of metres", key, it->second));
 }
 
 }  // namespace

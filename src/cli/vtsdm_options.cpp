@@ -6,6 +6,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "trackwave/core/numbers.hpp"
 #include "trackwave/core/error.hpp"
 #include "trackwave/core/units.hpp"
 #include "trackwave/io/reader.hpp"
@@ -15,12 +16,7 @@ namespace trackwave::cli {
 namespace {
 
 double ParseNumber(const std::string& item, const std::string& spec, const char* option) {
-  try {
-    std::size_t used = 0;
-    const double v = std::stod(item, &used);
-    if (used == item.size() && std::isfinite(v)) return v;
-  } catch (const std::exception&) {
-  }
+  if (const auto v = ParseReal(item)) return *v;
   throw UsageError(fmt::format("{} {}: \"{}\" is not a number (expected numbers separated by commas, or MIN:MAX:STEP)",
                                option, spec, item));
 }

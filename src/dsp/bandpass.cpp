@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 
+#include "trackwave/core/numbers.hpp"
 #include "trackwave/core/error.hpp"
 #include "trackwave/core/units.hpp"
 #include "trackwave/dsp/fft.hpp"
@@ -38,14 +39,9 @@ Band ParseBand(const std::string& spec, Channel channel) {
   if (auto b = StandardBand(spec, channel)) return *b;
   auto colon = spec.find(':');
   if (colon != std::string::npos) {
-    try {
-      std::size_t used1 = 0, used2 = 0;
-      double lo = std::stod(spec.substr(0, colon), &used1);
-      double hi = std::stod(spec.substr(colon + 1), &used2);
-      if (used1 == colon && used2 == spec.size() - colon - 1 && lo > 0 && hi > lo)
-        return Band::Range(lo, hi);
-    } catch (const std::exception&) {
-    }
+    const auto lo = ParseReal(std::string_view(spec).substr(0, colon));
+    const auto hi = ParseReal(std::string_view(spec).substr(colon + 1));
+    if (lo && hi && *lo > 0 && *hi > *lo) return Band::Range(*lo, *hi);
   }
   throw ConfigError(fmt::format("band \"{}\": expected D1, D2, D3, CN42, CN70, CN120 or MIN:MAX in metres "
                                 "with 0 < MIN < MAX", spec));

@@ -20,6 +20,7 @@
 #include <optional>
 #include <thread>
 
+#include "trackwave/core/numbers.hpp"
 #include "trackwave/core/error.hpp"
 #include "trackwave/core/memory.hpp"
 
@@ -112,11 +113,10 @@ bool ParseSimpleDecimal(std::string_view s, double& out) {
 }
 
 bool ParseDouble(std::string_view s, double& out) {
-  if (ParseSimpleDecimal(s, out)) return true;
-  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
-  if (s.empty()) return false;
-  auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
-  return ec == std::errc() && ptr == s.data() + s.size() && std::isfinite(out);
+  if (ParseSimpleDecimal(s, out)) return true;  // the fast path of plain decimals
+  const auto v = ParseReal(s);
+  if (v) out = *v;
+  return v.has_value();
 }
 
 // "130+0100.25" -> 130100.25 m

@@ -8,6 +8,7 @@
 #include <map>
 
 #include "svg.hpp"
+#include "trackwave/core/numbers.hpp"
 #include "trackwave/core/date.hpp"
 #include "trackwave/core/units.hpp"
 #include "trackwave/dsp/bandpass.hpp"
@@ -106,13 +107,11 @@ std::optional<dsp::Band> BandOfLabel(const std::string& label) {
   const std::size_t start = open == std::string::npos ? 0 : open + 1;
   const auto dash = label.find('-', start);
   if (dash == std::string::npos) return std::nullopt;
-  try {
-    const double lo = std::stod(label.substr(start, dash - start));
-    const double hi = std::stod(label.substr(dash + 1));
-    if (lo > 0 && hi > lo) return open == std::string::npos ? dsp::Band::Range(lo, hi) : dsp::Band{label.substr(0, open), lo, hi};
-  } catch (const std::exception&) {
-  }
-  return std::nullopt;
+  const auto end = label.find_first_not_of("0123456789.eE+-", dash + 1);  // before " m)" or "m"
+  const auto lo = ParseReal(std::string_view(label).substr(start, dash - start));
+  const auto hi = ParseReal(std::string_view(label).substr(dash + 1, end == std::string::npos ? end : end - dash - 1));
+  if (!lo || !hi || !(*lo > 0 && *hi > *lo)) return std::nullopt;
+  return open == std::string::npos ? dsp::Band::Range(*lo, *hi) : dsp::Band{label.substr(0, open), *lo, *hi};
 }
 
 /// Chainage and values of a channel over [x0, x1] (NaN across gaps), optionally band-filtered.

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <map>
 
+#include "trackwave/core/numbers.hpp"
 #include "trackwave/core/error.hpp"
 #include "trackwave/core/units.hpp"
 #include "trackwave/dsp/masked.hpp"
@@ -29,11 +30,7 @@ std::vector<double> Bridge(const std::vector<double>& x, std::vector<unsigned ch
 double MetadataNumber(const TrackRecord& r, const char* key, double fallback) {
   auto it = r.metadata.find(key);
   if (it == r.metadata.end()) return fallback;
-  try {
-    return std::stod(it->second);
-  } catch (const std::exception&) {
-    return fallback;
-  }
+  return ParseReal(it->second).value_or(fallback);  // ingest refuses a value that is not a number
 }
 
 }  // namespace

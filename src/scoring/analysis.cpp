@@ -11,6 +11,7 @@
 #include <map>
 #include <thread>
 
+#include "trackwave/core/numbers.hpp"
 #include "trackwave/core/error.hpp"
 #include "trackwave/core/units.hpp"
 #include "trackwave/dsp/bandpass.hpp"
@@ -302,17 +303,16 @@ AnalysisResult AnalyzeRecord(const TrackRecord& record, const ThresholdTable& th
   result.section_count = static_cast<std::size_t>(last - first + 1);
   const auto sys_max = record.metadata.find("wavelength_max_m");
   if (sys_max != record.metadata.end()) {
-    try {
-      const double max_m = std::stod(sys_max->second);
+    if (const auto max_m = ParseReal(sys_max->second)) {
       for (const auto& [k, row] : section_row) {
-        if (row->sensitive_wavelength_m > max_m) {
+        if (row->sensitive_wavelength_m > *max_m) {
           result.warnings.push_back(fmt::format("the measurement system resolves wavelengths up to {:g} m, shorter than "
                                                 "the sensitive wavelength {:g} m: long-wave scores understate",
-                                                max_m, row->sensitive_wavelength_m));
+                                                *max_m, row->sensitive_wavelength_m));
           break;
         }
       }
-    } catch (const std::exception&) {
+    } else {
       result.warnings.push_back(fmt::format("metadata wavelength_max_m = \"{}\" is not a number", sys_max->second));
     }
   }

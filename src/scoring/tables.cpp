@@ -4,10 +4,10 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <map>
 
+#include "trackwave/core/numbers.hpp"
 #include "trackwave/core/error.hpp"
 #include "trackwave/core/units.hpp"
 #include "trackwave/io/reader.hpp"
@@ -88,13 +88,10 @@ struct SimpleCsv {
   }
 
   double Number(std::size_t row, const std::string& col, const char* expected) const {
-    std::string v = Text(row, col);
-    double x = 0;
-    auto [ptr, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
-    if (ec != std::errc() || ptr != v.data() + v.size() || !std::isfinite(x))
-      throw ConfigError(fmt::format("{}: line {}, column {}: value \"{}\": expected {}", origin, lines[row], col,
-                                    v, expected));
-    return x;
+    const std::string v = Text(row, col);
+    if (const auto x = ParseReal(v)) return *x;
+    throw ConfigError(fmt::format("{}: line {}, column {}: value \"{}\": expected {}", origin, lines[row], col, v,
+                                  expected));
   }
 };
 
