@@ -1130,6 +1130,15 @@ std::string DecodeToUtf8(std::string_view bytes, const std::string& encoding, co
   return out;
 }
 
+std::vector<std::string> SplitDelimitedLine(std::string_view line, char delimiter) {
+  std::vector<std::string_view> fields;
+  SplitFields(line, delimiter, fields);
+  std::vector<std::string> out;
+  out.reserve(fields.size());
+  for (const auto f : fields) out.emplace_back(Unquote(f));
+  return out;
+}
+
 std::string Sha256Hex(const std::string& bytes) {
   unsigned char digest[EVP_MAX_MD_SIZE];
   unsigned int len = 0;

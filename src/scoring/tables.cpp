@@ -54,15 +54,7 @@ struct SimpleCsv {
           csv.meta[std::string(TrimView(line.substr(1, colon - 1)))] = std::string(TrimView(line.substr(colon + 1)));
         continue;
       }
-      std::vector<std::string> fields;
-      std::size_t start = 0;
-      while (true) {
-        auto comma = line.find(',', start);
-        fields.emplace_back(TrimView(line.substr(start, comma == std::string_view::npos ? line.size() - start
-                                                                                       : comma - start)));
-        if (comma == std::string_view::npos) break;
-        start = comma + 1;
-      }
+      std::vector<std::string> fields = io::SplitDelimitedLine(line, ',');
       if (csv.header.empty()) {
         csv.header = fields;
         for (const auto& r : required)

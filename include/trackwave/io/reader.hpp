@@ -63,6 +63,10 @@ std::string DecodeToUtf8(std::string_view bytes, const std::string& encoding, co
 void CheckText(std::string_view bytes, const std::string& encoding, const std::string& origin,
                std::size_t file_offset = 0);
 
+/// The fields of one delimited line as the reader splits an export's rows: a delimiter inside
+/// double quotes does not split, and each field is trimmed of spaces and tabs and unquoted.
+std::vector<std::string> SplitDelimitedLine(std::string_view line, char delimiter);
+
 /// Hex SHA-256 of the bytes: the identity of an ingested file.
 std::string Sha256Hex(const std::string& bytes);
 
