@@ -91,11 +91,12 @@ print(f"trackwave batch, one 100 km file: wall {med(one):.3f} s median of {len(o
       f"the {samples_mib:.1f} MiB of samples")
 print(f"pandas/SciPy script:               wall {med(py):.3f} s median ({min(py):.3f}-{max(py):.3f}), "
       f"max RSS {max(py_mem):.1f} MiB")
-print(f"ratio (script / batch), medians: {med(py) / med(one):.1f}x; paired runs: "
-      + ", ".join(f"{p / o:.1f}" for p, o in zip(py, one)))
+print(f"ratio (script / batch), medians: {med(py) / med(one):.1f}x; median of the paired runs "
+      f"{med([p / o for p, o in zip(py, one)]):.1f}x; paired runs: " + ", ".join(f"{p / o:.1f}" for p, o in zip(py, one)))
 print(f"CPU time (user + sys), medians: batch {med(cpu('one')):.3f} s, script {med(cpu('py')):.3f} s: "
       f"{med(cpu('py')) / med(cpu('one')):.1f}x (less sensitive to other load than wall time)")
 print(f"two 100 km files: --jobs 1 {med(j1):.3f} s, --jobs 2 {med(j2):.3f} s median; "
-      f"ratio {med(j2) / med(j1):.2f} (paired: " + ", ".join(f"{b / a:.2f}" for a, b in zip(j1, j2)) + ")"
+      f"ratio {med(j2) / med(j1):.2f}, median of the paired runs {med([b / a for a, b in zip(j1, j2)]):.2f} (paired: "
+      + ", ".join(f"{b / a:.2f}" for a, b in zip(j1, j2)) + ")"
       f"; max RSS with --jobs 2 {max(j2_mem):.1f} MiB")
 PY
