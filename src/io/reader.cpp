@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <condition_variable>
@@ -20,6 +19,7 @@
 #include <optional>
 #include <thread>
 
+#include "trackwave/core/numbers.hpp"
 #include "trackwave/core/error.hpp"
 #include "trackwave/core/memory.hpp"
 
@@ -112,11 +112,10 @@ bool ParseSimpleDecimal(std::string_view s, double& out) {
 }
 
 bool ParseDouble(std::string_view s, double& out) {
-  if (ParseSimpleDecimal(s, out)) return true;
-  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
-  if (s.empty()) return false;
-  auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
-  return ec == std::errc() && ptr == s.data() + s.size() && std::isfinite(out);
+  if (ParseSimpleDecimal(s, out)) return true;  // the fast path of plain decimals
+  const auto v = ParseReal(s);
+  if (v) out = *v;
+  return v.has_value();
 }
 
 // "130+0100.25" -> 130100.25 m
@@ -1128,6 +1127,15 @@ std::string DecodeToUtf8(std::string_view bytes, const std::string& encoding, co
     }
   }
   out.resize(out.size() - out_left);
+  return out;
+}
+
+std::vector<std::string> SplitDelimitedLine(std::string_view line, char delimiter) {
+  std::vector<std::string_view> fields;
+  SplitFields(line, delimiter, fields);
+  std::vector<std::string> out;
+  out.reserve(fields.size());
+  for (const auto f : fields) out.emplace_back(Unquote(f));
   return out;
 }
 

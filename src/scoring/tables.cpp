@@ -4,10 +4,10 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <map>
 
+#include "trackwave/core/numbers.hpp"
 #include "trackwave/core/error.hpp"
 #include "trackwave/core/units.hpp"
 #include "trackwave/io/reader.hpp"
@@ -54,15 +54,7 @@ struct SimpleCsv {
           csv.meta[std::string(TrimView(line.substr(1, colon - 1)))] = std::string(TrimView(line.substr(colon + 1)));
         continue;
       }
-      std::vector<std::string> fields;
-      std::size_t start = 0;
-      while (true) {
-        auto comma = line.find(',', start);
-        fields.emplace_back(TrimView(line.substr(start, comma == std::string_view::npos ? line.size() - start
-                                                                                       : comma - start)));
-        if (comma == std::string_view::npos) break;
-        start = comma + 1;
-      }
+      std::vector<std::string> fields = io::SplitDelimitedLine(line, ',');
       if (csv.header.empty()) {
         csv.header = fields;
         for (const auto& r : required)
@@ -88,13 +80,10 @@ struct SimpleCsv {
   }
 
   double Number(std::size_t row, const std::string& col, const char* expected) const {
-    std::string v = Text(row, col);
-    double x = 0;
-    auto [ptr, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
-    if (ec != std::errc() || ptr != v.data() + v.size() || !std::isfinite(x))
-      throw ConfigError(fmt::format("{}: line {}, column {}: value \"{}\": expected {}", origin, lines[row], col,
-                                    v, expected));
-    return x;
+    const std::string v = Text(row, col);
+    if (const auto x = ParseReal(v)) return *x;
+    throw ConfigError(fmt::format("{}: line {}, column {}: value \"{}\": expected {}", origin, lines[row], col, v,
+                                  expected));
   }
 };
 
