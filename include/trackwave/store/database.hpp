@@ -151,6 +151,10 @@ class WriteTransaction {
   bool open_ = true;
 };
 
+/// One SQLite connection. A Database is used by one thread at a time (it may move between
+/// threads, never be used by two at once): it is opened without SQLite's own mutex, whose lock
+/// around every bind and step cost the batch's writer a tenth of its time. Threads that read in
+/// parallel open a connection each.
 class Database {
  public:
   /// Opens (or, read-write, creates) the database and migrates it to the current schema. Throws
