@@ -173,7 +173,7 @@ class SlowModes {
 // alignment), seen within 1.4e-15 of each output's peak (test FrfEngine.BothBandsInOnePass*).
 vtsdm::ResponseSeries Apply(const vtsdm::LinearisedVehicle& vehicle, const vtsdm::RailInput& in,
                             const vtsdm::RailInput* wheel, std::size_t block_size, double memory_tolerance,
-                            double recursive_decay_per_s) {
+                            double recursive_decay_per_s, FrfTableCache* tables) {
   if (auto why = in.Validate(); !why.empty()) throw ConfigError("track input: " + why);
   if (wheel) {
     if (auto why = wheel->Validate(); !why.empty()) throw ConfigError("wheel-rail band input: " + why);
@@ -220,12 +220,19 @@ vtsdm::ResponseSeries Apply(const vtsdm::LinearisedVehicle& vehicle, const vtsdm
   // Transfer functions at the block's bins, once, less what the recursion carries; stored
   // by (output, input) so that each output's pass streams through its own rows.
   constexpr int kCells = kResponseOutputs * kResponseInputs;
-  std::vector<Complex> table(bins * kCells);
-  {
+  std::vector<Complex> own_table;
+  std::vector<Complex>* cached = nullptr;
+  const FrfTableCache::Key key{&vehicle, m, h, inputs, wheel != nullptr};
+  if (tables) cached = tables->Find(key);
+  if (!cached) {
+    std::vector<Complex>& t = tables ? tables->Add(key) : own_table;
+    t.resize(bins * kCells);
     const double dk = 1.0 / (static_cast<double>(m) * h);
-    vehicle.TransferGrid(dk, bins, table.data());
-    slow.front().SubtractTransfer(2 * units::kPi * dk * h, bins, table.data());  // every output's (the same modes)
+    vehicle.TransferGrid(dk, bins, t.data());
+    slow.front().SubtractTransfer(2 * units::kPi * dk * h, bins, t.data());  // every output's (the same modes)
+    cached = &t;
   }
+  const std::vector<Complex>& table = *cached;
 
   vtsdm::ResponseSeries out;
   for (auto* series : {&out.acc_z, &out.acc_y})
@@ -348,19 +355,27 @@ vtsdm::ResponseSeries Apply(const vtsdm::LinearisedVehicle& vehicle, const vtsdm
 
 }  // namespace
 
+std::vector<std::complex<double>>* FrfTableCache::Find(const Key& key) {
+  const auto it = tables_.find(key);
+  return it == tables_.end() ? nullptr : &it->second;
+}
+
+std::vector<std::complex<double>>& FrfTableCache::Add(const Key& key) { return tables_[key]; }
+
 vtsdm::ResponseSeries ApplyFrf(const vtsdm::LinearisedVehicle& vehicle, const vtsdm::RailInput& in,
-                               std::size_t block_size, double memory_tolerance) {
-  return Apply(vehicle, in, nullptr, block_size, memory_tolerance, kFrfRecursiveDecayPerS);
+                               std::size_t block_size, double memory_tolerance, FrfTableCache* tables) {
+  return Apply(vehicle, in, nullptr, block_size, memory_tolerance, kFrfRecursiveDecayPerS, tables);
 }
 
 vtsdm::ResponseSeries ApplyFrfBands(const vtsdm::LinearisedVehicle& vehicle, const vtsdm::RailInput& carbody,
-                                    const vtsdm::RailInput& wheel, std::size_t block_size, double memory_tolerance) {
-  return Apply(vehicle, carbody, &wheel, block_size, memory_tolerance, kFrfRecursiveDecayPerS);
+                                    const vtsdm::RailInput& wheel, std::size_t block_size, double memory_tolerance,
+                                    FrfTableCache* tables) {
+  return Apply(vehicle, carbody, &wheel, block_size, memory_tolerance, kFrfRecursiveDecayPerS, tables);
 }
 
 vtsdm::ResponseSeries ApplyFrfDirect(const vtsdm::LinearisedVehicle& vehicle, const vtsdm::RailInput& in,
                                      double memory_tolerance) {
-  return Apply(vehicle, in, nullptr, std::numeric_limits<std::size_t>::max() / 8, memory_tolerance, 0.0);
+  return Apply(vehicle, in, nullptr, std::numeric_limits<std::size_t>::max() / 8, memory_tolerance, 0.0, nullptr);
 }
 
 }  // namespace trackwave::response

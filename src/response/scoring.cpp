@@ -158,6 +158,7 @@ ResponseAnalysis ScoreResponse(const TrackRecord& record, const ResponseOptions&
     if (!p) p = std::make_unique<vtsdm::LinearisedVehicle>(options.vehicle, v);
     return *p;
   };
+  FrfTableCache tables;  // one transfer table per speed and FFT size, for all segments
   auto series_at = [&](double v, std::size_t s) -> const vtsdm::ResponseSeries& {
     auto key = std::make_pair(v, s);
     auto it = series.find(key);
@@ -169,8 +170,9 @@ ResponseAnalysis ScoreResponse(const TrackRecord& record, const ResponseOptions&
       if (ps.separate_wheel_input())
         TakeWheelOutputs(r, vtsdm::SimulateTrackInput(options.vehicle, ps.wheel_input, time_options(v)));
     } else {  // linear: both bands in one pass, equal to a run over each to rounding
-      r = ps.separate_wheel_input() ? ApplyFrfBands(linear_at(v), ps.input, ps.wheel_input)
-                                    : ApplyFrf(linear_at(v), ps.input);
+      r = ps.separate_wheel_input()
+              ? ApplyFrfBands(linear_at(v), ps.input, ps.wheel_input, kFrfBlockSize, kFrfMemoryTolerance, &tables)
+              : ApplyFrf(linear_at(v), ps.input, kFrfBlockSize, kFrfMemoryTolerance, &tables);
     }
     return series.emplace(key, std::move(r)).first->second;
   };

@@ -129,6 +129,34 @@ TEST(FrfEngine, BothBandsInOnePassEqualTwoPasses) {
   EXPECT_GT(bridged, 0);
 }
 
+// The transfer tables kept from segment to segment (FrfTableCache) change nothing: the same
+// bits as a table made for each segment. line_a_up has a gap, so two segments; each is run twice
+// (as two segments of one FFT size would be), and the second time takes its tables from the
+// cache, which must not grow.
+TEST(FrfEngine, TablesKeptBetweenSegmentsGiveTheSameBits) {
+  const TrackRecord record =
+      io::ReadRecordFile(std::string(TRACKWAVE_SOURCE_DIR) + "/sample_data/line_a_up.csv", io::CanonicalProfile());
+  const PreparedInput prepared = PrepareInput(record, InputOptions{});
+  ASSERT_GE(prepared.segments.size(), 2u);
+  const vtsdm::LinearisedVehicle lv(vtsdm::testing::Crh380(), units::KmhToMs(350));
+  FrfTableCache tables;
+  std::size_t made = 0;
+  for (int round = 0; round < 2; ++round) {
+    for (const auto& ps : prepared.segments) {
+      SCOPED_TRACE(::testing::Message() << "round " << round << ", segment " << ps.segment_index + 1);
+      const auto cached = ApplyFrfBands(lv, ps.input, ps.wheel_input, 8192, kFrfMemoryTolerance, &tables);
+      const auto fresh = ApplyFrfBands(lv, ps.input, ps.wheel_input, 8192, kFrfMemoryTolerance);
+      EXPECT_EQ(LargestRelativeDifference(cached, fresh), 0.0);
+      EXPECT_EQ(cached.wheel_lift_s, fresh.wheel_lift_s);
+      const auto single = ApplyFrf(lv, ps.input, 8192, kFrfMemoryTolerance, &tables);
+      EXPECT_EQ(LargestRelativeDifference(single, ApplyFrf(lv, ps.input, 8192)), 0.0);
+    }
+    if (round == 0) made = tables.size();
+  }
+  EXPECT_GE(made, 2u);              // the two-band pass and the single pass each have their own
+  EXPECT_EQ(tables.size(), made);  // the second round made none
+}
+
 TEST(FrfEngine, BothBandsNeedTheSameGrid) {
   const auto in = testing::GeneratedTrack(3000, 0.25, 3352);
   const vtsdm::LinearisedVehicle lv(vtsdm::testing::Crh380(), units::KmhToMs(350));

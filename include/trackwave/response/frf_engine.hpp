@@ -20,7 +20,11 @@
 /// (ApplyFrfDirect, the reference path: every mode in one transform): seen within 5e-7 of each
 /// output's peak on a 12 km TB/T 3352 track (test FrfEngine.FastPathMatchesTheDirectTransform),
 /// and pieces against one transform within 1e-9 (ResponseEngines.OverlapSaveMatchesOneTransform).
+#include <complex>
 #include <cstddef>
+#include <map>
+#include <tuple>
+#include <vector>
 
 #include "trackwave/vtsdm/response_model.hpp"
 
@@ -36,8 +40,25 @@ inline constexpr double kFrfMemoryTolerance = 1e-9;
 /// Modes decaying slower than this [1/s] are applied recursively.
 inline constexpr double kFrfRecursiveDecayPerS = 1.0;
 
+/// The engine's transfer tables, kept from one segment to the next of a run: a run split by gaps
+/// has many segments of one FFT size (every long one uses kFrfBlockSize), and the table, most of
+/// a segment's work, depends only on the vehicle at its speed, the FFT size, the spacing and the
+/// inputs. Given to ApplyFrf/ApplyFrfBands, it makes their results the same bits as without it;
+/// it holds a reference to nothing but the LinearisedVehicle's address, which must outlive it.
+class FrfTableCache {
+ public:
+  using Key = std::tuple<const vtsdm::LinearisedVehicle*, std::size_t, double, int, bool>;
+  std::vector<std::complex<double>>* Find(const Key& key);
+  std::vector<std::complex<double>>& Add(const Key& key);
+  std::size_t size() const { return tables_.size(); }
+
+ private:
+  std::map<Key, std::vector<std::complex<double>>> tables_;
+};
+
 vtsdm::ResponseSeries ApplyFrf(const vtsdm::LinearisedVehicle& vehicle, const vtsdm::RailInput& input,
-                               std::size_t block_size = kFrfBlockSize, double memory_tolerance = kFrfMemoryTolerance);
+                               std::size_t block_size = kFrfBlockSize, double memory_tolerance = kFrfMemoryTolerance,
+                               FrfTableCache* tables = nullptr);
 
 /// Two bands of one segment in one pass: the carbody outputs (acc_z, acc_y) of `carbody` (the
 /// response band's input, PreparedSegment::input) and the wheel-rail outputs (wheel loads,
@@ -51,7 +72,7 @@ vtsdm::ResponseSeries ApplyFrf(const vtsdm::LinearisedVehicle& vehicle, const vt
 /// the CPU of two passes (docs/performance.md, session 7).
 vtsdm::ResponseSeries ApplyFrfBands(const vtsdm::LinearisedVehicle& vehicle, const vtsdm::RailInput& carbody,
                                     const vtsdm::RailInput& wheel, std::size_t block_size = kFrfBlockSize,
-                                    double memory_tolerance = kFrfMemoryTolerance);
+                                    double memory_tolerance = kFrfMemoryTolerance, FrfTableCache* tables = nullptr);
 
 /// The reference path: every mode by one transform of the whole record with the memory of all
 /// modes at `memory_tolerance` (77 s at 1e-5, 616 s at 1e-9 for the CRH380 at 350 km/h). Slow
