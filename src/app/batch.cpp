@@ -656,7 +656,8 @@ BatchSummary ProcessInbox(store::Database& db, const BatchOptions& options, Inbo
         if (!IsFileError(e)) throw;  // the database failed: the file stays in the inbox
         if (!taken) pipeline.Take(k);
         c.error = e.what();
-        out = BatchFile{c.path, BatchStatus::kQuarantined, 0, c.error, {0, 0, 0, 0}, {}, {}};
+        out = BatchFile{};  // nothing of the file stays: no run, notes or findings
+        out.file = c.path;
       }
     } else {
       pipeline.Take(k);  // frees its slot

@@ -106,6 +106,38 @@ TEST_F(Batch, StoresGoodFilesQuarantinesBadOnesAndMovesEachAfterItsCommit) {
   EXPECT_NE(json.find("\"runs\": [\n    1,\n    2\n  ]"), std::string::npos) << json;
 }
 
+// A file that fails only once analysed (600 km/h: no row of the table covers it), its run
+// already stored by the writer while the worker analysed: quarantined with the analysis's
+// message, nothing of it stored, the files around it stored, whatever --jobs is.
+TEST_F(Batch, AFileWhoseAnalysisFailsIsQuarantinedAndTheOthersStoredWithAnyJobCount) {
+  for (int jobs : {1, 2, 3}) {
+    SCOPED_TRACE(::testing::Message() << "--jobs " << jobs);
+    fs::remove_all(dir_);
+    SetUp();
+    Track("a_ok.csv", 1.0, 10000);
+    // Long enough (25 km) that its analysis is still running when the writer has stored a_ok
+    // and takes its run: the error then comes with its results, after its run was stored.
+    testing::WriteWaveTrack(dir_ / "inbox" / "b_fast.csv", 1.0, 20000, 100001, "", 600);
+    Track("c_ok.csv", 4.4, 30000);
+    store::Database db(Db());
+    Plan(db);
+    options_.jobs = jobs;
+    const auto s = ProcessInbox(db, options_);
+    ASSERT_EQ(s.files.size(), 3u);
+    EXPECT_EQ(s.files[0].status, BatchStatus::kIngested);
+    EXPECT_EQ(s.files[1].status, BatchStatus::kQuarantined);
+    EXPECT_EQ(s.files[2].status, BatchStatus::kIngested);
+    EXPECT_NE(s.files[1].reason.find("600 km/h"), std::string::npos) << s.files[1].reason;
+    EXPECT_EQ(s.files[1].run_id, 0);
+    EXPECT_EQ(s.files[0].run_id, 1);
+    EXPECT_EQ(s.files[2].run_id, 2);  // the failed file's run was rolled back: no gap
+    EXPECT_EQ(db.ListRuns().size(), 2u);
+    EXPECT_TRUE(fs::exists(dir_ / "quarantine" / "b_fast.csv"));
+    EXPECT_TRUE(fs::exists(dir_ / "quarantine" / "b_fast.csv.reason.txt"));
+    EXPECT_TRUE(fs::exists(dir_ / "done" / "c_ok.csv"));
+  }
+}
+
 TEST_F(Batch, ARerunAddsNothingAndTheJobCountChangesNothing) {
   for (int k = 0; k < 5; ++k) Track("run" + std::to_string(k) + ".csv", 3.0 + k * 0.5, 10000 + 5000 * k);
   std::vector<std::vector<long long>> ids;
