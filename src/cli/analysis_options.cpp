@@ -13,7 +13,7 @@ void AddAnalysisOptions(po::options_description& opts) {
       "band filter gain: single (Butterworth gain, -3 dB at the band edges) or squared (as a forward-backward filter)")(
       "thresholds", po::value<std::string>(),
       "threshold CSV (speed_kmh,sensitive_wavelength_m,management_amplitude_mm); stored in the database once per "
-      "content (default: the newest stored table)")(
+      "content (default: the newest stored table; with --vehicle, no table scoring unless given)")(
       "limits", po::value<std::string>(), "isolated-defect limits CSV")(
       "line-speeds", po::value<std::string>(), "line-speed CSV (from_m,to_m,speed_kmh)")(
       "line-speed-kmh", po::value<double>(), "one line speed for the whole run [km/h]");
