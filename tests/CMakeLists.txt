@@ -12,6 +12,10 @@ trackwave_test(compare_test SOURCES compare/alignment_test.cpp compare/trend_tes
 trackwave_test(store_test SOURCES store/database_test.cpp store/schema_test.cpp store/sample_codec_test.cpp store/section_status_column_test.cpp LIBS trackwave::store SQLiteCpp)
 target_include_directories(store_test PRIVATE ${PROJECT_SOURCE_DIR}/src/store)  # schema.hpp, private to the store
 trackwave_test(app_test SOURCES app/app_test.cpp app/batch_test.cpp app/merge_test.cpp LIBS trackwave::app)
+# Input plausibility (session 8): resolvable range, units, spikes, dates, profile recognition.
+trackwave_test(ingest_plausibility_test SOURCES app/ingest_plausibility_test.cpp LIBS trackwave::app nlohmann_json::nlohmann_json)
+add_dependencies(ingest_plausibility_test trackwave)
+target_compile_definitions(ingest_plausibility_test PRIVATE TRACKWAVE_EXE="$<TARGET_FILE:trackwave>")
 trackwave_test(cli_test SOURCES cli/cli_test.cpp LIBS trackwave::store)
 add_dependencies(cli_test trackwave)
 target_compile_definitions(cli_test PRIVATE TRACKWAVE_EXE="$<TARGET_FILE:trackwave>")

@@ -26,6 +26,30 @@ double MetaNumber(const TrackRecord& r, const char* key) {
 
 }  // namespace
 
+std::string BandResolution::Label() const {
+  return fmt::format("{}{}{} ({:g}-{:g} m)", band.name, group.empty() ? "" : " ", group, band.min_wavelength_m,
+                     band.max_wavelength_m);
+}
+
+std::vector<BandResolution> ResolvedBands(const dsp::WavelengthRange& range, const TrackRecord& record) {
+  const bool level = record.Has(Channel::kLlLeft) || record.Has(Channel::kLlRight);
+  const bool alignment = record.Has(Channel::kAlLeft) || record.Has(Channel::kAlRight);
+  std::vector<BandResolution> out;
+  auto add = [&](const char* name, Channel c, std::string group) {
+    const dsp::Band b = *dsp::StandardBand(name, c);
+    out.push_back({b, std::move(group), dsp::BandCoverage(range, b.min_wavelength_m, b.max_wavelength_m)});
+  };
+  if (!level && !alignment) return out;
+  const Channel any = level ? Channel::kLlLeft : Channel::kAlLeft;
+  add("D1", any, "");
+  add("D2", any, "");
+  // D3 ends at 150 m on longitudinal level and 200 m on alignment: name the group only when
+  // the run has both.
+  if (level) add("D3", Channel::kLlLeft, alignment ? "longitudinal level" : "");
+  if (alignment) add("D3", Channel::kAlLeft, level ? "alignment" : "");
+  return out;
+}
+
 std::string ProfileConfigJson(const io::ReaderProfile& p) {
   // Every field of the profile, so that a stored run says exactly how its file was read (the
   // names follow the profile file's keys, docs/formats.md). Thread counts are not recorded:
@@ -86,8 +110,11 @@ PreparedRun PrepareRun(const std::string& path, const io::ReaderProfile& profile
   }
   double longest = 0;
   for (const auto& s : rec.segments) longest = std::max(longest, s.end_chainage_m() - s.start_chainage_m);
-  out.resolvable = dsp::ResolvableRange(rec.segments.front().spacing_m, longest, MetaNumber(rec, "wavelength_min_m"),
+  // Nyquist at the spacing the file was recorded at, not at the grid it was resampled to.
+  const double spacing = rec.source_spacing_m > 0 ? rec.source_spacing_m : rec.segments.front().spacing_m;
+  out.resolvable = dsp::ResolvableRange(spacing, longest, MetaNumber(rec, "wavelength_min_m"),
                                         MetaNumber(rec, "wavelength_max_m"));
+  out.bands = ResolvedBands(out.resolvable, rec);
   std::error_code ec;
   const auto bytes = std::filesystem::file_size(path, ec);
   out.provenance = store::RunProvenance{path,

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // trackwave ingest FILE... --db DB [--profile NAME|--profile-file F] [--line L] ...
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <nlohmann/json.hpp>
 
@@ -95,19 +96,39 @@ int RunIngest(const std::vector<std::string>& args, Context& ctx) {
       item["travel_direction"] = ToString(rec.travel_direction);
       item["chainage_start_m"] = rec.segments.front().start_chainage_m;
       item["chainage_end_m"] = rec.segments.back().end_chainage_m();
-      item["resolvable_wavelength_m"] = {range.min_m, range.max_m};
+      // null when the run resolves nothing (the bounds would read as an inverted range).
+      item["resolvable_wavelength_m"] = range.Empty() ? nlohmann::json(nullptr) : nlohmann::json{range.min_m, range.max_m};
+      nlohmann::json bands = nlohmann::json::array();
+      std::vector<std::string> lacking;
+      for (const auto& b : outcome.run->bands) {
+        bands.push_back({{"band", b.band.name},
+                         {"group", b.group.empty() ? nlohmann::json(nullptr) : nlohmann::json(b.group)},
+                         {"wavelength_m", {b.band.min_wavelength_m, b.band.max_wavelength_m}},
+                         {"coverage", dsp::ToString(b.coverage)}});
+        if (b.coverage != dsp::Coverage::kResolved)
+          lacking.push_back(fmt::format("{} {}", b.Label(), dsp::ToString(b.coverage)));
+      }
+      item["bands"] = bands;
       nlohmann::json reps = nlohmann::json::array();
       for (const auto& r : rec.repairs) reps.push_back({{"kind", r.kind}, {"count", r.count}, {"detail", r.detail}});
       item["repairs"] = reps;
       ctx.ProgressDone();
       if (format == "table") {
+        const std::string resolves =
+            range.Empty() ? fmt::format("resolves no wavelength (short end {:g} m, long end {:g} m: {})", range.min_m,
+                                        range.max_m, range.source)
+                          : fmt::format("resolves {:g}-{:g} m ({})", range.min_m, range.max_m, range.source);
         ctx.out << fmt::format("{}: ingested as run {}: {} rows, {} samples in {} segment(s), {:.2f}-{:.2f} m, "
-                               "direction {}, resolves {:g}-{:g} m ({})\n",
+                               "direction {}, {}\n",
                                file, id, rec.source_rows, rec.SampleCount(), rec.segments.size(),
                                rec.segments.front().start_chainage_m, rec.segments.back().end_chainage_m(),
-                               ToString(rec.travel_direction), range.min_m, range.max_m, range.source);
+                               ToString(rec.travel_direction), resolves);
+        if (!lacking.empty()) ctx.out << fmt::format("  bands: {}\n", fmt::join(lacking, ", "));
         for (const auto& r : rec.repairs) ctx.out << fmt::format("  repair {}: {} ({})\n", r.kind, r.detail, r.count);
       }
+      if (range.Empty())
+        ctx.err << fmt::format("trackwave: warning: {}: run {} resolves no wavelength ({}): none of its band "
+                               "statistics or scores can be trusted\n", file, id, range.source);
       if (vm.count("align")) item["alignment"] = AlignNewRun(db, id, format == "table", ctx);
     } catch (const std::exception& e) {
       // A bad file is reported and skipped; the others go on. Storage and configuration

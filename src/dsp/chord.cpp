@@ -27,16 +27,33 @@ double MidChordLongestResolved(double chord_m) {
 
 WavelengthRange ResolvableRange(double spacing_m, double longest_segment_m, double system_min_m,
                                 double system_max_m) {
-  WavelengthRange r{2.0 * spacing_m, longest_segment_m, "sampling and record length"};
+  WavelengthRange r{2.0 * spacing_m, longest_segment_m, ""};
+  std::string low = "sampling", high = "record length";
   if (system_min_m > 0 && system_min_m > r.min_m) {
     r.min_m = system_min_m;
-    r.source = "measurement system";
+    low = "measurement system";
   }
   if (system_max_m > 0 && system_max_m < r.max_m) {
     r.max_m = system_max_m;
-    r.source = "measurement system";
+    high = "measurement system";
   }
+  r.source = low == high ? low : low + " and " + high;
   return r;
+}
+
+const char* ToString(Coverage c) {
+  switch (c) {
+    case Coverage::kResolved: return "resolved";
+    case Coverage::kPartial: return "partly resolved";
+    case Coverage::kUnresolved: return "not resolved";
+  }
+  return "?";
+}
+
+Coverage BandCoverage(const WavelengthRange& range, double band_min_m, double band_max_m) {
+  if (range.Empty() || band_max_m <= range.min_m || band_min_m >= range.max_m) return Coverage::kUnresolved;
+  if (band_min_m >= range.min_m && band_max_m <= range.max_m) return Coverage::kResolved;
+  return Coverage::kPartial;
 }
 
 }  // namespace trackwave::dsp

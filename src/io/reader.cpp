@@ -741,6 +741,17 @@ TrackRecord BuildRecord(RawTable t, const RepairOptions& options) {
       max_step = std::max(max_step, step);
       if (std::abs(step - dx) > 1e-3 * dx) uniform = false;
     }
+    if (uniform) {
+      rec.source_spacing_m = std::max(rec.source_spacing_m, dx);
+    } else {
+      // The median step (robust to an odometer's jitter and to the odd long step).
+      std::vector<double> steps;
+      steps.reserve(count - 1);
+      for (std::size_t q = q0 + 1; q < k; ++q) steps.push_back(chainage(q) - chainage(q - 1));
+      auto mid = steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2);
+      std::nth_element(steps.begin(), mid, steps.end());
+      rec.source_spacing_m = std::max(rec.source_spacing_m, *mid);
+    }
     Segment seg;
     seg.spacing_m = dx;
     if (uniform) {

@@ -5,8 +5,10 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "trackwave/core/record.hpp"
+#include "trackwave/dsp/bandpass.hpp"
 #include "trackwave/dsp/chord.hpp"
 #include "trackwave/io/profile.hpp"
 #include "trackwave/store/database.hpp"
@@ -16,6 +18,18 @@ namespace trackwave::app {
 /// Metadata given by the user (line, track, vehicle, ...): overrides the file's own.
 using MetadataOverrides = std::map<std::string, std::string>;
 
+/// How much of a standard band (EN 13848-1 D1-D3) a run resolves; D3 once per channel group
+/// the run has (70-150 m longitudinal level, 70-200 m alignment).
+struct BandResolution {
+  dsp::Band band;
+  std::string group;  ///< "longitudinal level", "alignment", or "" for D1/D2 (both groups)
+  dsp::Coverage coverage = dsp::Coverage::kUnresolved;
+  std::string Label() const;  ///< "D1 (3-25 m)", "D3 alignment (70-200 m)"
+};
+
+/// The standard bands against `range`, for the channel groups `record` has.
+std::vector<BandResolution> ResolvedBands(const dsp::WavelengthRange& range, const TrackRecord& record);
+
 /// A file read, validated and repaired, with its provenance: ready to store.
 struct PreparedRun {
   store::RunProvenance provenance;
@@ -23,7 +37,9 @@ struct PreparedRun {
   /// The record's sample blobs (store::EncodeRecord) when made before storing, e.g. on a
   /// batch worker rather than by the single writer; empty: the store encodes.
   store::EncodedRecord encoded;
+  /// What the run resolves (stored as runs.resolvable_min/max_wavelength_m; may be Empty()).
   dsp::WavelengthRange resolvable{0, 0, ""};
+  std::vector<BandResolution> bands;  ///< ResolvedBands(resolvable, record)
 };
 
 /// Reads, validates and repairs `path` with `profile`; no database. The SHA-256 of the file

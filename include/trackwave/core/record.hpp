@@ -40,6 +40,10 @@ struct TrackRecord {
   std::vector<Segment> segments;
   std::vector<Repair> repairs;
   long long source_rows = 0;
+  /// The spacing the source rows were recorded at: the coarsest segment's median step before
+  /// resampling (0: not known, e.g. a record read back from a database; take the segments').
+  /// A record resampled to a finer grid resolves no shorter waves than this allows.
+  double source_spacing_m = 0;
 
   bool Has(Channel c) const {
     return !segments.empty() && segments.front().channels.count(c) > 0;

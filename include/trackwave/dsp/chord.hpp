@@ -18,7 +18,17 @@ struct WavelengthRange {
   double min_m;
   double max_m;
   std::string source;  ///< what limits it
+  /// No wavelength resolved: the short end is not below the long one (e.g. a 70-150 m system
+  /// on a 2.25 m record). The bounds are kept as they are, so the reason stays visible.
+  bool Empty() const { return !(min_m < max_m); }
 };
+
+/// How much of a wavelength band [band_min_m, band_max_m] a resolvable range covers.
+enum class Coverage { kResolved, kPartial, kUnresolved };
+const char* ToString(Coverage c);  ///< "resolved", "partly resolved", "not resolved"
+/// kResolved: the band lies within the range; kPartial: they overlap; kUnresolved: otherwise
+/// (always for an empty range).
+Coverage BandCoverage(const WavelengthRange& range, double band_min_m, double band_max_m);
 
 /// The longest wavelength a chord of length L passes with a gain of at least 0.5 (half
 /// amplitude): lambda such that 1 - cos(pi L / lambda) = 0.5, i.e. lambda = 3 L.
@@ -26,6 +36,10 @@ double MidChordLongestResolved(double chord_m);
 
 /// What a record can resolve: the inertial system's declared range (if any), cut at the short
 /// end by twice the spacing (Nyquist) and at the long end by the longest segment (one full wave).
+/// `spacing_m` is the spacing the source was recorded at: a record resampled to a finer grid
+/// does not resolve shorter waves than its source did. `source` names what limits each end
+/// ("measurement system", "sampling", "record length"; both joined by " and " when they differ).
+/// The range may be empty (WavelengthRange::Empty).
 WavelengthRange ResolvableRange(double spacing_m, double longest_segment_m, double system_min_m,
                                 double system_max_m);
 
