@@ -24,40 +24,63 @@ double Decode(std::int64_t n, int decimals, double scale) {
   return (static_cast<double>(n) / kPow10[decimals]) * scale;
 }
 
-// The integers of `values` for (decimals, scale), if every sample decodes back to itself.
-// Branch-free blocks (no early exit, no floating-point min/max), so that the compiler
-// vectorises the check; most wrong candidates still fail in the first block.
-__attribute__((noinline, optimize("O3"))) bool TryIntegers(const std::vector<double>& values, int decimals,
-                                                          double scale, std::vector<std::int32_t>& out,
-                                                          std::int32_t& lo, std::int32_t& hi) {
+// Whether the first samples of `values` decode from integers for (decimals, scale): most wrong
+// candidates fail here, before a pass over the whole channel.
+bool Probe(const std::vector<double>& values, int decimals, double scale) {
+  const double limit = static_cast<double>(std::numeric_limits<std::int32_t>::max());
+  const double p10 = kPow10[decimals];
+  const double to_integer = p10 / scale;
+  const std::size_t n = std::min<std::size_t>(values.size(), 256);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = values[i];
+    if (x != x) continue;  // masked
+    const double q = std::nearbyint(x * to_integer);
+    if (!(std::abs(q) < limit) || (q / p10) * scale != x) return false;
+  }
+  return true;
+}
+
+// Writes the integers of `values` for (decimals, scale) into `out` as Int, clamped to its range,
+// with their range in [lo, hi], if every sample decodes back to itself (false if one does not).
+// Written as int16 straight away: only a channel whose integers leave that range takes a second
+// pass, for int32. No early exit inside a block and no floating-point min/max, so that the
+// compiler vectorises the loops (6 ms for a 100 km record's 7 channels, store_benchmark).
+template <typename Int>
+__attribute__((noinline, optimize("O3"))) bool ToIntegers(const std::vector<double>& values, int decimals, double scale,
+                                                Int* out, std::int32_t& lo, std::int32_t& hi) {
   const std::size_t n = values.size();
-  out.resize(n);
   const double* v = values.data();
-  std::int32_t* o = out.data();
   const double limit = static_cast<double>(std::numeric_limits<std::int32_t>::max());
   const double p10 = kPow10[decimals];
   const double to_integer = p10 / scale;  // an estimate: the check below is exact
-  constexpr std::size_t kBlock = 2048;
+  constexpr Int kMasked = std::numeric_limits<Int>::min();
+  constexpr std::int32_t kLow = std::numeric_limits<Int>::min(), kHigh = std::numeric_limits<Int>::max();
+  std::int32_t l = std::numeric_limits<std::int32_t>::max(), h = std::numeric_limits<std::int32_t>::min();
+  // Two simple loops per block (one loop doing both is not vectorised): the check in doubles,
+  // then the integers and their range; a NaN (masked) becomes kMasked.
+  constexpr std::size_t kBlock = 1024;
+  double q[kBlock];
   for (std::size_t b = 0; b < n; b += kBlock) {
-    const std::size_t e = std::min(n, b + kBlock);
-    int exact = 1;
-    for (std::size_t i = b; i < e; ++i) {
-      const double x = v[i];
-      const double q = std::nearbyint(x * to_integer);
-      const int masked = x != x;                   // NaN
-      const int in_range = std::abs(q) < limit;    // false for NaN
-      const int decodes = (q / p10) * scale == x;  // Decode(q) == x; false for NaN
-      exact &= (decodes & in_range) | masked;
-      const double safe = (in_range & !masked) ? q : 0.0;
-      o[i] = masked ? kMaskedI32 : static_cast<std::int32_t>(safe);
+    const std::size_t m = std::min(n - b, kBlock);
+    const double* x = v + b;
+    long exact = 1;
+    for (std::size_t i = 0; i < m; ++i) {
+      const double r = std::nearbyint(x[i] * to_integer);
+      const long masked = x[i] != x[i];
+      const long decodes = ((r / p10) * scale == x[i]) & (std::abs(r) < limit);  // false for NaN
+      exact &= decodes | masked;
+      q[i] = decodes ? r : 0.0;
     }
     if (!exact) return false;
-  }
-  std::int32_t l = std::numeric_limits<std::int32_t>::max(), h = std::numeric_limits<std::int32_t>::min() + 1;
-  for (std::size_t i = 0; i < n; ++i) {
-    const bool masked = o[i] == kMaskedI32;
-    l = std::min(l, masked ? l : o[i]);
-    h = std::max(h, masked ? h : o[i]);
+    Int* o = out + b;
+    for (std::size_t i = 0; i < m; ++i) {
+      const int masked = x[i] != x[i];
+      const auto k = static_cast<std::int32_t>(q[i]);
+      l = std::min(l, masked ? l : k);
+      h = std::max(h, masked ? h : k);
+      // Clamped to Int's range: a channel that leaves it is written again as int32.
+      o[i] = masked ? kMasked : static_cast<Int>(std::min(kHigh, std::max(kLow, k)));
+    }
   }
   lo = l;
   hi = h;
@@ -98,25 +121,27 @@ std::size_t EncodedSamples::size_bytes(const std::vector<double>& values) const 
 
 EncodedSamples EncodeSamples(const std::vector<double>& values) {
   EncodedSamples e;
-  std::vector<std::int32_t> n;
   for (double scale : kScales) {
     for (int d = 0; d <= kMaxDecimals; ++d) {
-      std::int32_t lo, hi;
-      if (!TryIntegers(values, d, scale, n, lo, hi)) continue;  // most fail at the first samples
+      if (!Probe(values, d, scale)) continue;  // most candidates fail at the first samples
+      std::int32_t lo = 0, hi = 0;
+      e.i16.resize(values.size());
+      if (!ToIntegers(values, d, scale, e.i16.data(), lo, hi)) continue;
       e.decimals = d;
       e.scale = scale;
+      // The minimum is the masked marker: an integer equal to it is stored as int32.
       if (lo > kMaskedI16 && hi <= std::numeric_limits<std::int16_t>::max()) {
         e.encoding = SampleEncoding::kI16;
-        e.i16.assign(n.begin(), n.end());  // in range, and kMaskedI32 narrows to kMaskedI16 below
-        for (std::size_t i = 0; i < n.size(); ++i)
-          if (n[i] == kMaskedI32) e.i16[i] = kMaskedI16;
       } else {
+        e.i16 = {};
+        e.i32.resize(values.size());
+        ToIntegers(values, d, scale, e.i32.data(), lo, hi);  // exact: the pass above checked it
         e.encoding = SampleEncoding::kI32;
-        e.i32 = std::move(n);
       }
       return e;
     }
   }
+  e.i16 = {};
   return e;  // float64
 }
 

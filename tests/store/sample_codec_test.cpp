@@ -83,6 +83,29 @@ TEST(SampleCodec, AnythingElseStaysFloat64) {
   EXPECT_EQ(used, SampleEncoding::kF64);
 }
 
+// The encoder tries each candidate (decimals, unit) on the first samples before a whole pass:
+// samples later in the channel must still decide it, whichever way.
+TEST(SampleCodec, TheWholeChannelDecidesNotItsFirstSamples) {
+  SampleEncoding used;
+  // 2000 samples with one decimal, then three: three decimals, int16.
+  std::vector<double> v;
+  for (int i = 0; i < 3000; ++i) v.push_back(Read(i < 2000 ? (i % 50) * 100 : i % 5000, 3, units::kMetresPerMillimetre));
+  ExpectSame(RoundTrip(v, &used), v);
+  EXPECT_EQ(used, SampleEncoding::kI16);
+  // Inside the int16 range up to the last sample, which leaves it: int32, exact.
+  v.back() = Read(40000, 3, units::kMetresPerMillimetre);
+  ExpectSame(RoundTrip(v, &used), v);
+  EXPECT_EQ(used, SampleEncoding::kI32);
+  // The int16 minimum is the masked marker: a sample equal to it needs int32.
+  v.back() = Read(-32768, 3, units::kMetresPerMillimetre);
+  ExpectSame(RoundTrip(v, &used), v);
+  EXPECT_EQ(used, SampleEncoding::kI32);
+  // A channel masked throughout.
+  const std::vector<double> masked(5000, kNaN);
+  ExpectSame(RoundTrip(masked, &used), masked);
+  EXPECT_NE(used, SampleEncoding::kF64);
+}
+
 TEST(SampleCodec, StoredRunsDecodeToTheRecordAndTakeAQuarterOfTheSpace) {
   TrackRecord r;
   r.metadata = {{"line", "L1"}};
