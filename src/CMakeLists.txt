@@ -8,7 +8,7 @@ trackwave_embed(GLOB "${PROJECT_SOURCE_DIR}/src/io/profiles/*.toml" NAME_WE
   OUTPUT ${PROJECT_BINARY_DIR}/generated/builtin_profiles.cpp HEADER trackwave/io/builtin_profiles.hpp
   TYPE BuiltinProfile FUNCTION BuiltinProfiles NAMESPACE trackwave::io DELIM trackwave_toml)
 trackwave_module(io
-  SOURCES io/profile.cpp io/reader.cpp ${PROJECT_BINARY_DIR}/generated/builtin_profiles.cpp
+  SOURCES io/profile.cpp io/reader.cpp io/plausibility.cpp ${PROJECT_BINARY_DIR}/generated/builtin_profiles.cpp
   DEPS trackwave::core tomlplusplus::tomlplusplus fmt::fmt OpenSSL::Crypto)
 
 trackwave_module(dsp

@@ -10,6 +10,7 @@
 #include "trackwave/app/ingest.hpp"
 #include "trackwave/core/date.hpp"
 #include "trackwave/core/error.hpp"
+#include "trackwave/io/plausibility.hpp"
 #include "trackwave/store/database.hpp"
 
 namespace trackwave::cli {
@@ -124,8 +125,11 @@ int RunIngest(const std::vector<std::string>& args, Context& ctx) {
                                rec.segments.front().start_chainage_m, rec.segments.back().end_chainage_m(),
                                ToString(rec.travel_direction), resolves);
         if (!lacking.empty()) ctx.out << fmt::format("  bands: {}\n", fmt::join(lacking, ", "));
-        for (const auto& r : rec.repairs) ctx.out << fmt::format("  repair {}: {} ({})\n", r.kind, r.detail, r.count);
+        for (const auto& r : rec.repairs)
+          if (!io::IsWarning(r)) ctx.out << fmt::format("  repair {}: {} ({})\n", r.kind, r.detail, r.count);
       }
+      for (const auto& r : rec.repairs)
+        if (io::IsWarning(r)) ctx.err << fmt::format("trackwave: warning: {}: {}\n", file, r.detail);
       if (range.Empty())
         ctx.err << fmt::format("trackwave: warning: {}: run {} resolves no wavelength ({}): none of its band "
                                "statistics or scores can be trusted\n", file, id, range.source);

@@ -22,6 +22,7 @@
 #include "trackwave/core/numbers.hpp"
 #include "trackwave/core/error.hpp"
 #include "trackwave/core/memory.hpp"
+#include "trackwave/io/plausibility.hpp"
 
 namespace trackwave::io {
 
@@ -639,6 +640,12 @@ TrackRecord BuildRecord(RawTable t, const RepairOptions& options) {
   rec.metadata = std::move(t.metadata);
   rec.source_rows = static_cast<long long>(t.chainage_m.size());
   const std::size_t n = t.chainage_m.size();
+  // Values and steps no track can have are refused before anything is changed.
+  Plausibility plausible = CheckPlausibility(t);
+  if (plausible.median_step_m > options.max_gap_m)
+    throw InputError(fmt::format("{}: chainage: rows {:.6g} m apart (median step), more than max_gap_m = {:g} m: every "
+                                 "step would split the record; give the profile's [repair] max_gap_m above the "
+                                 "spacing (and spacing_m)", t.origin, plausible.median_step_m, options.max_gap_m));
 
   // Direction: the sign of most steps. Keep the true chainage, store in increasing order.
   long long up = 0, down = 0;
@@ -709,6 +716,7 @@ TrackRecord BuildRecord(RawTable t, const RepairOptions& options) {
                            fmt::format("rows stepping against the run direction dropped (first at line {})",
                                        first_back_line)});
 
+  for (auto& r : MaskSpikes(t, keep, kept, reversed)) rec.repairs.push_back(std::move(r));
   for (const auto& [c, k] : t.non_numeric)
     if (k) rec.repairs.push_back({"masked_non_numeric", k, fmt::format("{}: non-numeric values masked", Info(c).name)});
   for (const auto& [c, k] : t.missing)
@@ -793,6 +801,7 @@ TrackRecord BuildRecord(RawTable t, const RepairOptions& options) {
              : fmt::format("uneven spacing ({:.4g} to {:.4g} m) resampled to {} m (cubic spline)", min_step, max_step, dx)});
   if (rec.segments.empty())
     throw InputError(fmt::format("{}: no segment of two or more samples after validation", t.origin));
+  for (auto& w : plausible.warnings) rec.repairs.push_back(std::move(w));
   return rec;
 }
 

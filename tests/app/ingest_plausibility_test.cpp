@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Input plausibility (session 8): what ingest accepts and how it describes a run.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,6 +8,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "../cli/run_cli.hpp"
 #include "test_support.hpp"
@@ -108,6 +111,56 @@ TEST_F(IngestPlausibility, AShortRecordResolvesD1ButNotD3) {
   EXPECT_EQ(run.bands[1].coverage, dsp::Coverage::kPartial);
   EXPECT_EQ(run.bands[2].coverage, dsp::Coverage::kUnresolved);
   EXPECT_EQ(run.bands[2].Label(), "D3 (70-150 m)");
+}
+
+TEST_F(IngestPlausibility, UnitMistakesAreRefusedOrWarnedAndSpikesReported) {
+  // Chainage in km: refused, exit 1, nothing stored.
+  {
+    std::ofstream s(dir_ / "km.csv", std::ios::binary);
+    s << "chainage_m,ll_left_mm\n";
+    for (int i = 0; i < 1000; ++i) s << fmt::format("{:.5f},{:.3f}\n", 100.0 + 0.00025 * i, std::sin(i / 40.0));
+  }
+  const auto db = (dir_ / "t.db").string();
+  auto r = RunTrackwave("ingest " + (dir_ / "km.csv").string() + " --db " + db, dir_);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("km.csv: chainage: rows 0.00025 m apart"), std::string::npos) << r.err;
+  // A smooth channel in metres: stored with a warning on stderr (the repair list on stdout
+  // stays for changes).
+  {
+    std::ofstream s(dir_ / "metres.csv", std::ios::binary);
+    s << "chainage_m,ll_left_mm\n";
+    for (int i = 0; i < 1000; ++i) s << fmt::format("{:.2f},{:.6f}\n", 100.0 + 0.25 * i, 0.004 * std::sin(i / 40.0));
+  }
+  r = RunTrackwave("ingest " + (dir_ / "metres.csv").string() + " --db " + db, dir_);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: " + (dir_ / "metres.csv").string() + ": ll_left: standard deviation"), std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.out.find("suspect_units"), std::string::npos) << r.out;
+  // A 500 mm spike: masked and counted in the summary.
+  {
+    std::ofstream s(dir_ / "spike.csv", std::ios::binary);
+    s << "chainage_m,ll_left_mm\n";
+    for (int i = 0; i < 1000; ++i) s << fmt::format("{:.2f},{:.3f}\n", 100.0 + 0.25 * i, i == 500 ? 500.0 : 2 * std::sin(i / 40.0));
+  }
+  r = RunTrackwave("ingest " + (dir_ / "spike.csv").string() + " --db " + db, dir_);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("repair masked_spike: ll_left: isolated samples more than 20.9 mm from both neighbours masked"),
+            std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("(first at line 502: 500 mm) (1)"), std::string::npos) << r.out;
+}
+
+TEST_F(IngestPlausibility, BundledSamplesPassWithoutWarnings) {
+  for (const auto& [file, profile] : std::vector<std::pair<std::string, std::string>>{
+           {"sample_data/line_a_up.csv", "trackwave-csv"},
+           {"sample_data/line_a_up_20261218.csv", "trackwave-csv"},
+           {"sample_data/line_a_down_cn_gbk.csv", "cn-inspection-gbk"},
+           {"tests/data/io/raita_layout_sample.csv", "raita-tg-master"}}) {
+    const auto run = PrepareRun(kSource + "/" + file, io::BuiltinProfileByName(profile));
+    for (const auto& rep : run.record.repairs) {
+      EXPECT_NE(rep.kind, "masked_spike") << file;
+      EXPECT_NE(rep.kind, "suspect_units") << file;
+    }
+  }
 }
 
 }  // namespace

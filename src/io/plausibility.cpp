@@ -1,0 +1,194 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "trackwave/io/plausibility.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "trackwave/core/error.hpp"
+
+namespace trackwave::io {
+
+namespace {
+
+bool HasLevelOrAlignment(const RawTable& t) {
+  for (const auto& [c, v] : t.values)
+    if (IsLongitudinalLevel(c) || IsAlignment(c)) return true;
+  return false;
+}
+
+// The median of the non-zero |steps| between successive rows, from at most ~4096 steps spread
+// evenly over the file (a long file costs no more than a short one). `at` gets the row of the
+// first non-zero step, as an example to quote. 0 when there is no such step.
+double MedianStep(const std::vector<double>& x, std::size_t& at) {
+  const std::size_t n = x.size();
+  at = n;
+  if (n < 2) return 0;
+  const std::size_t stride = std::max<std::size_t>(1, (n - 1) / 4096);
+  std::vector<double> steps;
+  steps.reserve((n - 1) / stride + 1);
+  for (std::size_t i = 0; i + 1 < n; i += stride) {
+    const double s = std::abs(x[i + 1] - x[i]);
+    if (!(s > 0) || !std::isfinite(s)) continue;
+    if (at == n) at = i;
+    steps.push_back(s);
+  }
+  if (steps.empty()) return 0;
+  auto mid = steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2);
+  std::nth_element(steps.begin(), mid, steps.end());
+  return *mid;
+}
+
+}  // namespace
+
+Plausibility CheckPlausibility(const RawTable& t) {
+  Plausibility out;
+  const std::size_t n = t.chainage_m.size();
+
+  // Spacing. Recording cars sample longitudinal level and alignment every 0.1-1 m (0.25 m is the
+  // EN 13848 norm, 0.5 m on older cars). A median step below 0.05 m is a chainage in kilometres
+  // (0.25 m written as 0.00025) or in some other unit; above 10 m the record cannot show even
+  // the 25-70 m D2 band with the few samples per wave a filter needs, and a level record that
+  // coarse is a unit mistake (e.g. chainage in decimetres) or not a geometry record at all.
+  std::size_t at = n;
+  out.median_step_m = MedianStep(t.chainage_m, at);
+  if (HasLevelOrAlignment(t) && out.median_step_m > 0 &&
+      (out.median_step_m < kMinRowSpacingM || out.median_step_m > kMaxRowSpacingM)) {
+    const bool small = out.median_step_m < kMinRowSpacingM;
+    throw InputError(fmt::format(
+        "{}: chainage: rows {:.6g} m apart (median step; e.g. line {} at {:.6g} m, line {} at {:.6g} m): expected "
+        "{:g}-{:g} m between the rows of a longitudinal level or alignment record (recording cars sample every "
+        "0.1-1 m){}",
+        t.origin, out.median_step_m, t.LineOf(at), t.chainage_m[at], t.LineOf(at + 1), t.chainage_m[at + 1],
+        kMinRowSpacingM, kMaxRowSpacingM,
+        small ? ": is the chainage in km? (chainage_m is metres; a profile can say chainage format = \"km\")"
+              : ": is the chainage in another unit, or the file decimated?"));
+  }
+
+  for (const auto& [c, v] : t.values) {
+    const ChannelInfo& info = Info(c);
+    if (!info.geometry) continue;
+    // Gauge deviation. A wheelset drops between the rails some 30-40 mm wide of nominal and
+    // flanges bind some 10-20 mm tight of it; a deviation beyond 100 mm is no track. Values near
+    // 1435 mm (1524 mm in Finland, 1520 mm in Russia) are an absolute gauge in this channel.
+    if (c == Channel::kGauge) {
+      for (std::size_t i = 0; i < v.size(); ++i)
+        if (std::abs(v[i]) > kMaxGaugeDeviationM)
+          throw InputError(fmt::format(
+              "{}: line {}: gauge {:g} mm: expected a gauge deviation from nominal, |deviation| <= {:g} mm (a "
+              "wheelset drops between the rails at some +35 mm){}",
+              t.origin, t.LineOf(i), v[i] * 1e3, kMaxGaugeDeviationM * 1e3,
+              std::abs(v[i]) > 1.0 ? ": this is an absolute gauge (nominal 1435 mm, 1524 mm in Finland); read the "
+                                     "gauge-deviation column instead"
+                                   : ""));
+    }
+    // Flatness. Exports resolve 0.01 mm and measured track varies by tenths of mm at least
+    // (new slab track, sensor noise alone some 0.05 mm): a standard deviation below 1e-3 mm over
+    // hundreds of samples is values in metres read as mm (a 1 mm wave written 0.001) or a dead,
+    // constant channel. Below 0.05 mm the data could still be real: warned.
+    std::size_t count = 0, first = v.size(), last = 0;
+    double mean = 0, m2 = 0;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (!std::isfinite(v[i])) continue;
+      ++count;
+      if (first == v.size()) first = i;
+      last = i;
+      const double d = v[i] - mean;
+      mean += d / static_cast<double>(count);
+      m2 += d * (v[i] - mean);
+    }
+    if (count < kStdCheckMinSamples) continue;
+    const double sd = std::sqrt(m2 / static_cast<double>(count - 1));
+    if (sd < kMinChannelStdM)
+      throw InputError(fmt::format(
+          "{}: channel {}, lines {}-{}: standard deviation {:.2g} mm over {} samples: expected measured track "
+          "(at least {:g} mm): values in metres rather than mm (give the column's unit as \"m\"), or a dead "
+          "channel (leave it out of the profile)",
+          t.origin, info.name, t.LineOf(first), t.LineOf(last), sd * 1e3, count, kMinChannelStdM * 1e3));
+    if (sd < kSuspectChannelStdM)
+      out.warnings.push_back(
+          {"suspect_units", 0,
+           fmt::format("{}: standard deviation {:.2g} mm over {} samples, smoother than measured track (tenths "
+                       "of mm): values in metres rather than mm?",
+                       info.name, sd * 1e3, count)});
+  }
+  return out;
+}
+
+double SpikeLimitM(double spacing_m) {
+  // A rail is a steel beam: its top cannot bend more sharply than its yield curvature
+  // kappa_y = sigma_y / (E c) = 500 MPa / (210 GPa x 0.08 m) = 0.03 1/m, so a sample can lie at
+  // most kappa_y h^2 / 2 from the chord of its neighbours h away (0.9 mm at 0.25 m). On top,
+  // 20 mm for what a measuring system adds at a weld, a joint or a transition. A sample beyond
+  // that, with both neighbours agreeing, is a measuring fault, not track.
+  constexpr double kYieldCurvature = 0.03, kAllowance = 0.020;
+  return kAllowance + kYieldCurvature * spacing_m * spacing_m / 2;
+}
+
+std::vector<Repair> MaskSpikes(RawTable& t, const std::vector<std::size_t>& rows, std::size_t kept, bool reversed) {
+  constexpr std::size_t kMaxSpike = 3;  // samples: longer is a feature of the data, not a spike
+  const std::size_t n = t.chainage_m.size();
+  auto row = [&](std::size_t q) { return rows.empty() ? q : rows[q]; };
+  std::vector<Repair> out;
+  for (auto& [c, v] : t.values) {
+    if (!IsLongitudinalLevel(c) && !IsAlignment(c)) continue;
+    long long masked = 0, first_line = 0;
+    double first_value = 0, first_limit = 0;
+    auto x = [&](std::size_t q) { return v[row(q)]; };
+    auto mask = [&](std::size_t a, std::size_t b, double limit) {  // kept rows [a, b)
+      for (std::size_t q = a; q < b; ++q) {
+        if (masked++ == 0) {
+          first_line = t.LineOf(reversed ? n - 1 - row(q) : row(q));
+          first_value = x(q);
+          first_limit = limit;
+        }
+        v[row(q)] = std::numeric_limits<double>::quiet_NaN();
+      }
+    };
+    auto limit_at = [&](std::size_t a, std::size_t b) {
+      return SpikeLimitM((t.chainage_m[row(b)] - t.chainage_m[row(a)]) / static_cast<double>(b - a));
+    };
+    // Inside: a run [i, j) after sample p = i - 1 whose every sample lies beyond the limit from
+    // both p and j, while p and j agree within it.
+    for (std::size_t i = 1; i + 1 < kept; ++i) {
+      const double p = x(i - 1);
+      if (!std::isfinite(p) || !std::isfinite(x(i))) continue;
+      const double limit = limit_at(i - 1, i);
+      if (std::abs(x(i) - p) <= limit) continue;
+      for (std::size_t j = i + 1; j <= std::min(i + kMaxSpike, kept - 1); ++j) {
+        const double r = x(j);
+        if (!std::isfinite(r) || std::abs(r - p) > limit) continue;
+        bool spike = true;
+        for (std::size_t q = i; q < j && spike; ++q)
+          spike = std::isfinite(x(q)) && std::abs(x(q) - p) > limit && std::abs(x(q) - r) > limit;
+        if (spike) {
+          mask(i, j, limit);
+          i = j;  // j is a good sample: the next run may start after it
+        }
+        break;
+      }
+    }
+    // The ends: a first (last) sample beyond the limit from its neighbour, whose own neighbour
+    // agrees with it.
+    if (kept >= 3) {
+      auto end_spike = [&](std::size_t e, std::size_t nb, std::size_t nb2) {
+        const double limit = limit_at(std::min(e, nb), std::max(e, nb));
+        if (std::isfinite(x(e)) && std::isfinite(x(nb)) && std::isfinite(x(nb2)) &&
+            std::abs(x(e) - x(nb)) > limit && std::abs(x(nb) - x(nb2)) <= limit)
+          mask(e, e + 1, limit);
+      };
+      end_spike(0, 1, 2);
+      end_spike(kept - 1, kept - 2, kept - 3);
+    }
+    if (masked)
+      out.push_back({"masked_spike", masked,
+                     fmt::format("{}: isolated samples more than {:.3g} mm from both neighbours masked, as no rail "
+                                 "can have them (first at line {}: {:g} mm)",
+                                 Info(c).name, first_limit * 1e3, first_line, first_value * 1e3)});
+  }
+  return out;
+}
+
+}  // namespace trackwave::io
