@@ -430,7 +430,7 @@ std::string RenderHtml(const ReportInput& in) {
   {
     std::map<long long, int> sev;  // section index -> worst severity
     for (const auto& s : in.stats)
-      if (s.valid_fraction > 0) sev.emplace(std::llround(s.section_start_m / in.section_m), 0);
+      if (s.valid_fraction > 0 && std::isfinite(s.std_m)) sev.emplace(std::llround(s.section_start_m / in.section_m), 0);
     for (const auto& f : in.findings) {
       auto& v = sev[std::llround(f.finding.section_start_m / in.section_m)];
       v = std::max(v, f.finding.severity);

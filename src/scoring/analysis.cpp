@@ -73,7 +73,33 @@ struct SectionKey {
   bool operator<(const SectionKey& o) const { return index < o.index; }
 };
 
+std::string ResolvableText(const dsp::WavelengthRange& r) {
+  if (!(r.max_m > r.min_m))
+    return fmt::format("the run resolves no wavelength ({}: shortest {:g} m, longest {:g} m)", r.source, r.min_m, r.max_m);
+  return fmt::format("the run resolves {:g}-{:g} m ({})", r.min_m, r.max_m, r.source);
+}
+
 }  // namespace
+
+dsp::WavelengthRange RunResolvableRange(const TrackRecord& record) {
+  if (record.segments.empty()) return {0, 0, "no samples"};
+  double longest = 0;
+  for (const auto& s : record.segments) longest = std::max(longest, s.end_chainage_m() - s.start_chainage_m);
+  auto meta = [&](const char* key) {
+    auto it = record.metadata.find(key);
+    if (it == record.metadata.end()) return 0.0;
+    return ParseReal(it->second).value_or(0.0);  // ingest refuses a value that is not a number
+  };
+  return dsp::ResolvableRange(record.segments.front().spacing_m, longest, meta("wavelength_min_m"),
+                              meta("wavelength_max_m"));
+}
+
+double BandCoverage(const dsp::Band& band, const dsp::WavelengthRange& range) {
+  const double lo = std::max(band.min_wavelength_m, range.min_m);
+  const double hi = std::min(band.max_wavelength_m, range.max_m);
+  if (!(hi > lo) || !(band.max_wavelength_m > band.min_wavelength_m)) return 0.0;
+  return std::log(hi / lo) / std::log(band.max_wavelength_m / band.min_wavelength_m);
+}
 
 std::string AnalysisOptions::Validate() const {
   if (!(section_m >= 10.0 && section_m <= 10000.0))
@@ -160,21 +186,45 @@ AnalysisResult AnalyzeRecord(const TrackRecord& record, const ThresholdTable& th
     if (table_scoring) section_row[k] = &thresholds.ForSpeed(*v);
   }
 
+  // What the run resolves, from the record itself (its spacing, its longest segment and the
+  // measuring system's declared range in the metadata), so a stored run is judged as it was read.
+  const double spacing = record.segments.front().spacing_m;
+  const dsp::WavelengthRange resolvable = RunResolvableRange(record);
+
   struct BandRun {
     std::string name;
     dsp::Band band;
+    bool resolved = true;  ///< false: statistics n/a (NaN), nothing scored
+    std::size_t filter_index = 0;
+  };
+  // Why a band is not available (empty when it is); coverage below 1 but available: warned.
+  auto unresolved_reason = [&](const dsp::Band& band) -> std::string {
+    if (band.min_wavelength_m < 2 * spacing)
+      return fmt::format("the {:g} m spacing cannot carry {:g} m (Nyquist wavelength {:g} m)", spacing,
+                         band.min_wavelength_m, 2 * spacing);
+    if (BandCoverage(band, resolvable) < kMinBandCoverage)
+      return ResolvableText(resolvable);
+    return {};
   };
   // One channel: pure in its inputs, so the channels run in parallel and merge in order.
   auto analyze_channel = [&](Channel ch, AnalysisResult& out) {
     std::vector<BandRun> bands;
-    const double spacing = record.segments.front().spacing_m;
+    auto add_band = [&](const std::string& name, const dsp::Band& band) {
+      BandRun run{name, band};
+      const auto why = unresolved_reason(band);
+      run.resolved = why.empty();
+      if (!run.resolved)
+        out.warnings.push_back(
+            fmt::format("{} not available: {}; its statistics are n/a and it is not scored", band.Label(), why));
+      else if (const double c = BandCoverage(band, resolvable); c < 1.0 - 1e-9)
+        out.warnings.push_back(
+            fmt::format("{} partly resolved: {}; its statistics understate", band.Label(), ResolvableText(resolvable)));
+      bands.push_back(run);
+    };
     for (const char* b : {"D1", "D2", "D3"}) {
       auto band = *dsp::StandardBand(b, ch);
       band.response = options.filter_response;
-      if (band.min_wavelength_m >= 2 * spacing) bands.push_back({b, band});
-      else if (ch == Channel::kLlLeft || ch == Channel::kAlLeft)
-        out.warnings.push_back(fmt::format("{} not computed: {} m spacing cannot carry {:g} m", band.Label(), spacing,
-                                              band.min_wavelength_m));
+      add_band(b, band);
     }
     std::map<const ThresholdRow*, std::size_t> row_band;
     if (table_scoring && thresholds.Scores(ch)) {
@@ -183,15 +233,32 @@ AnalysisResult AnalyzeRecord(const TrackRecord& record, const ThresholdTable& th
         const double lo = row->sensitive_wavelength_m / options.sensitive_band_factor;
         const double hi = row->sensitive_wavelength_m * options.sensitive_band_factor;
         row_band[row] = bands.size();
-        bands.push_back({"sensitive", dsp::Band{fmt::format("S{:g}", row->sensitive_wavelength_m), lo, hi,
-                                                options.filter_response}});
+        add_band("sensitive", dsp::Band{fmt::format("S{:g}", row->sensitive_wavelength_m), lo, hi, options.filter_response});
       }
     }
     // acc[band][section - first]: filtered once per segment for all bands, then cut into sections.
+    // A band that is not resolved is not filtered: its accumulator counts the valid samples only.
     std::vector<std::vector<Accumulator>> acc(bands.size(), std::vector<Accumulator>(section_total));
     std::vector<dsp::Band> filter_bands;
-    for (const auto& b : bands) filter_bands.push_back(b.band);
+    std::vector<std::size_t> band_of_filter;
+    for (std::size_t bi = 0; bi < bands.size(); ++bi) {
+      if (!bands[bi].resolved) continue;
+      bands[bi].filter_index = filter_bands.size();
+      filter_bands.push_back(bands[bi].band);
+      band_of_filter.push_back(bi);
+    }
+    std::vector<std::size_t> raw_count(section_total, 0);
     for (const auto& seg : record.segments) {
+      if (filter_bands.size() == bands.size()) break;
+      const auto& x = seg.channels.at(ch);
+      for (std::size_t i = 0; i < x.size(); ++i)
+        if (!std::isnan(x[i])) ++raw_count[section_of(seg.ChainageAt(i))];
+    }
+    for (std::size_t bi = 0; bi < bands.size(); ++bi)
+      if (!bands[bi].resolved)
+        for (std::size_t k = 0; k < section_total; ++k) acc[bi][k].count = raw_count[k];
+    for (const auto& seg : record.segments) {
+      if (filter_bands.empty()) break;
       // Index ranges of the segment's samples in each section, found once for all bands.
       const std::size_t n = seg.size();
       std::vector<std::pair<std::size_t, std::size_t>> ranges;  // (section offset, first sample)
@@ -202,7 +269,8 @@ AnalysisResult AnalyzeRecord(const TrackRecord& record, const ThresholdTable& th
       // Each filtered piece [first, first + count) is cut by the section ranges it overlaps.
       dsp::BandpassZeroPhaseEach(
           seg.channels.at(ch), seg.spacing_m, filter_bands, 4,
-          [&](std::size_t bi, std::size_t first, const double* y, std::size_t count) {
+          [&](std::size_t fi, std::size_t first, const double* y, std::size_t count) {
+            const std::size_t bi = band_of_filter[fi];
             const std::size_t end = first + count;
             auto r = static_cast<std::size_t>(
                 std::upper_bound(ranges.begin(), ranges.end(), first,
@@ -232,13 +300,15 @@ AnalysisResult AnalyzeRecord(const TrackRecord& record, const ThresholdTable& th
         }
         const auto known_speed = section_speed_ms.find(k);
         const auto known_row = section_row.find(k);
+        const bool resolved = bands[bi].resolved;
         out.stats.push_back({ch, bands[bi].name, bands[bi].band.min_wavelength_m, bands[bi].band.max_wavelength_m,
-                             start, start + L, a.Std(), a.count ? a.peak : kNaN, a.peak_at, valid,
+                             start, start + L, resolved ? a.Std() : kNaN, resolved && a.count ? a.peak : kNaN,
+                             resolved ? a.peak_at : kNaN, valid,
                              known_speed == section_speed_ms.end() ? kNaN : known_speed->second,
                              bands[bi].name == "sensitive" && known_row != section_row.end()
                                  ? known_row->second->management_amplitude_m
                                  : kNaN});
-        if (valid < options.min_valid_fraction || a.count == 0) continue;
+        if (!resolved || valid < options.min_valid_fraction || a.count == 0) continue;
         auto speed_it = section_speed_ms.find(k);
         if (speed_it == section_speed_ms.end()) continue;
         const double speed = speed_it->second;
@@ -298,7 +368,10 @@ AnalysisResult AnalyzeRecord(const TrackRecord& record, const ThresholdTable& th
   for (auto& part : partial) {
     result.stats.insert(result.stats.end(), part.stats.begin(), part.stats.end());
     result.findings.insert(result.findings.end(), part.findings.begin(), part.findings.end());
-    result.warnings.insert(result.warnings.end(), part.warnings.begin(), part.warnings.end());
+    // The channels share most band warnings: each text once, in the channels' order.
+    for (auto& w : part.warnings)
+      if (std::find(result.warnings.begin(), result.warnings.end(), w) == result.warnings.end())
+        result.warnings.push_back(std::move(w));
   }
   result.section_count = static_cast<std::size_t>(last - first + 1);
   const auto sys_max = record.metadata.find("wavelength_max_m");

@@ -10,6 +10,7 @@
 
 #include "trackwave/core/record.hpp"
 #include "trackwave/dsp/bandpass.hpp"
+#include "trackwave/dsp/chord.hpp"
 #include "trackwave/scoring/tables.hpp"
 
 namespace trackwave::scoring {
@@ -80,6 +81,23 @@ struct AnalysisResult {
   std::size_t section_count = 0;
 };
 
+/// What a record resolves: dsp::ResolvableRange of its spacing, its longest segment and the
+/// measuring system's range in its metadata (wavelength_min_m, wavelength_max_m).
+dsp::WavelengthRange RunResolvableRange(const TrackRecord& record);
+
+/// The share of a band's wavelengths, on a logarithmic (octave) scale, that lie inside `range`:
+/// 1 when the band lies inside it, 0 when they do not overlap.
+double BandCoverage(const dsp::Band& band, const dsp::WavelengthRange& range);
+
+/// A band whose coverage is below this is not available: its statistics are NaN (n/a) and it is
+/// not scored. Its standard deviation would come from less than half of its octaves, so a run
+/// that carries none of them (a D3-only export read for D1) would read as near-perfect track.
+/// Between this and 1 the band is analysed with a warning that its statistics understate.
+inline constexpr double kMinBandCoverage = 0.5;
+
+/// The statistics of a band the run cannot resolve (BandCoverage < kMinBandCoverage, or its
+/// shortest wavelength below twice the spacing) are NaN with the section's valid fraction kept,
+/// and the result warns why; such a band is scored neither against the table nor the limits.
 AnalysisResult AnalyzeRecord(const TrackRecord& record, const ThresholdTable& thresholds,
                              const std::vector<DefectLimit>& limits, const SpeedSource& speeds,
                              const AnalysisOptions& options);
