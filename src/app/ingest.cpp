@@ -12,6 +12,7 @@
 #include "trackwave/core/date.hpp"
 #include "trackwave/core/error.hpp"
 #include "trackwave/io/reader.hpp"
+#include "trackwave/scoring/analysis.hpp"
 
 namespace trackwave::app {
 
@@ -31,13 +32,18 @@ std::string BandResolution::Label() const {
                      band.max_wavelength_m);
 }
 
+const char* BandResolution::Coverage() const {
+  if (Resolved()) return "resolved";
+  return coverage >= scoring::kMinBandCoverage ? "partly resolved" : "not resolved";
+}
+
 std::vector<BandResolution> ResolvedBands(const dsp::WavelengthRange& range, const TrackRecord& record) {
   const bool level = record.Has(Channel::kLlLeft) || record.Has(Channel::kLlRight);
   const bool alignment = record.Has(Channel::kAlLeft) || record.Has(Channel::kAlRight);
   std::vector<BandResolution> out;
   auto add = [&](const char* name, Channel c, std::string group) {
     const dsp::Band b = *dsp::StandardBand(name, c);
-    out.push_back({b, std::move(group), dsp::BandCoverage(range, b.min_wavelength_m, b.max_wavelength_m)});
+    out.push_back({b, std::move(group), scoring::BandCoverage(b, range)});
   };
   if (!level && !alignment) return out;
   const Channel any = level ? Channel::kLlLeft : Channel::kAlLeft;
@@ -107,6 +113,20 @@ PreparedRun PrepareRun(const std::string& path, const io::ReaderProfile& profile
                                    "(and none in the file): give --date YYYY-MM-DD",
                                    path, profile.date_from_filename, profile.name));
     rec.metadata["date"] = *date;
+  }
+  // Dates as the exports write them ("22/11/2022 7:44:40 AM", "15.10.2025") are stored as ISO
+  // 8601 days, so that runs sort and trend; the text as exported is kept beside it.
+  if (auto it = rec.metadata.find("date"); it != rec.metadata.end()) {
+    if (it->second.empty()) {
+      rec.metadata.erase(it);
+    } else if (auto iso = NormaliseRecordingDate(it->second)) {
+      if (*iso != it->second) rec.metadata["date_as_exported"] = it->second;
+      rec.metadata["date"] = *iso;
+    } else {
+      throw InputError(fmt::format("{}: date \"{}\": expected a date YYYY-MM-DD, D.M.YYYY or D/M/YYYY (day first, as "
+                                   "RAITA exports it), optionally followed by a time; give --date YYYY-MM-DD",
+                                   path, it->second));
+    }
   }
   double longest = 0;
   for (const auto& s : rec.segments) longest = std::max(longest, s.end_chainage_m() - s.start_chainage_m);

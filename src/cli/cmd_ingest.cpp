@@ -105,9 +105,8 @@ int RunIngest(const std::vector<std::string>& args, Context& ctx) {
         bands.push_back({{"band", b.band.name},
                          {"group", b.group.empty() ? nlohmann::json(nullptr) : nlohmann::json(b.group)},
                          {"wavelength_m", {b.band.min_wavelength_m, b.band.max_wavelength_m}},
-                         {"coverage", dsp::ToString(b.coverage)}});
-        if (b.coverage != dsp::Coverage::kResolved)
-          lacking.push_back(fmt::format("{} {}", b.Label(), dsp::ToString(b.coverage)));
+                         {"coverage", b.Coverage()}, {"coverage_share", b.coverage}});
+        if (!b.Resolved()) lacking.push_back(fmt::format("{} {}", b.Label(), b.Coverage()));
       }
       item["bands"] = bands;
       nlohmann::json reps = nlohmann::json::array();

@@ -60,6 +60,65 @@ std::optional<long long> ParseIsoDate(std::string_view t) {
   return Valid(y, m, d);
 }
 
+namespace {
+// After the date: nothing, or a separator and a time H:MM[:SS[.fff]] with an optional AM/PM.
+bool TimeTail(std::string_view t) {
+  if (t.empty()) return true;
+  if (t[0] != ' ' && t[0] != 'T') return false;
+  std::size_t i = 1;
+  while (i < t.size() && t[i] == ' ') ++i;
+  int hour, minute, second;
+  const std::size_t h = i + 1 < t.size() && std::isdigit(static_cast<unsigned char>(t[i + 1])) ? 2 : 1;
+  if (!Digits(t, i, h, &hour) || i + h >= t.size() || t[i + h] != ':' || !Digits(t, i + h + 1, 2, &minute))
+    return false;
+  i += h + 3;
+  if (i < t.size() && t[i] == ':') {
+    if (!Digits(t, i + 1, 2, &second) || second > 60) return false;
+    i += 3;
+    if (i < t.size() && t[i] == '.') {
+      ++i;
+      while (i < t.size() && std::isdigit(static_cast<unsigned char>(t[i]))) ++i;
+    }
+  }
+  if (minute > 59 || hour > 23) return false;
+  std::string_view rest = t.substr(i);
+  while (!rest.empty() && rest.front() == ' ') rest.remove_prefix(1);
+  if (rest.empty() || rest == "Z") return true;
+  if (rest.size() == 2 && (rest[1] == 'M' || rest[1] == 'm') &&
+      (rest[0] == 'A' || rest[0] == 'a' || rest[0] == 'P' || rest[0] == 'p'))
+    return hour >= 1 && hour <= 12;
+  return false;
+}
+}  // namespace
+
+std::optional<std::string> NormaliseRecordingDate(std::string_view t) {
+  while (!t.empty() && (t.front() == ' ' || t.front() == '\t')) t.remove_prefix(1);
+  while (!t.empty() && (t.back() == ' ' || t.back() == '\t')) t.remove_suffix(1);
+  int y = 0, m = 0, d = 0;
+  std::size_t end = 0;
+  if (t.size() >= 10 && t[4] == '-' && t[7] == '-' && Digits(t, 0, 4, &y) && Digits(t, 5, 2, &m) && Digits(t, 8, 2, &d)) {
+    end = 10;
+  } else {
+    // D.M.YYYY or D/M/YYYY: one or two digits, the same separator twice, four digits.
+    auto number = [&](std::size_t& at, int* out) {
+      const std::size_t n = at + 1 < t.size() && std::isdigit(static_cast<unsigned char>(t[at + 1])) ? 2 : 1;
+      if (!Digits(t, at, n, out)) return false;
+      at += n;
+      return true;
+    };
+    std::size_t at = 0;
+    if (!number(at, &d) || at >= t.size() || (t[at] != '.' && t[at] != '/')) return std::nullopt;
+    const char sep = t[at++];
+    if (!number(at, &m) || at >= t.size() || t[at] != sep || !Digits(t, at + 1, 4, &y)) return std::nullopt;
+    end = at + 5;
+    if (end < t.size() && std::isdigit(static_cast<unsigned char>(t[end]))) return std::nullopt;
+  }
+  if (!Valid(y, m, d) || !TimeTail(t.substr(end))) return std::nullopt;
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%04d-%02d-%02d", y, m, d);
+  return std::string(buf);
+}
+
 std::optional<std::string> DateFromText(std::string_view text, std::string_view pattern) {
   bool has_y = false, has_m = false, has_d = false;
   for (std::size_t i = 0; i < pattern.size(); ++i) {

@@ -41,19 +41,4 @@ WavelengthRange ResolvableRange(double spacing_m, double longest_segment_m, doub
   return r;
 }
 
-const char* ToString(Coverage c) {
-  switch (c) {
-    case Coverage::kResolved: return "resolved";
-    case Coverage::kPartial: return "partly resolved";
-    case Coverage::kUnresolved: return "not resolved";
-  }
-  return "?";
-}
-
-Coverage BandCoverage(const WavelengthRange& range, double band_min_m, double band_max_m) {
-  if (range.Empty() || band_max_m <= range.min_m || band_min_m >= range.max_m) return Coverage::kUnresolved;
-  if (band_min_m >= range.min_m && band_max_m <= range.max_m) return Coverage::kResolved;
-  return Coverage::kPartial;
-}
-
 }  // namespace trackwave::dsp

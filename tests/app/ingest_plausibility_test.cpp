@@ -14,6 +14,7 @@
 #include "../cli/run_cli.hpp"
 #include "test_support.hpp"
 #include "trackwave/app/ingest.hpp"
+#include "trackwave/core/date.hpp"
 #include "trackwave/core/error.hpp"
 #include "trackwave/dsp/chord.hpp"
 #include "trackwave/io/builtin_profiles.hpp"
@@ -51,13 +52,8 @@ TEST(ResolvableRange, EmptyWhenTheSystemRangeLiesBeyondTheRecord) {
   const auto r = dsp::ResolvableRange(0.25, 2.25, 70, 150);
   EXPECT_TRUE(r.Empty());
   EXPECT_EQ(r.source, "measurement system and record length");
-  EXPECT_EQ(dsp::BandCoverage(r, 70, 150), dsp::Coverage::kUnresolved);
-  EXPECT_EQ(dsp::BandCoverage(r, 1, 2), dsp::Coverage::kUnresolved);
   const auto full = dsp::ResolvableRange(0.25, 5000, 1.5, 120);
   EXPECT_FALSE(full.Empty());
-  EXPECT_EQ(dsp::BandCoverage(full, 3, 25), dsp::Coverage::kResolved);
-  EXPECT_EQ(dsp::BandCoverage(full, 70, 150), dsp::Coverage::kPartial);
-  EXPECT_EQ(dsp::BandCoverage(full, 120, 200), dsp::Coverage::kUnresolved);  // touching is not resolving
 }
 
 TEST_F(IngestPlausibility, ShortRaitaRunResolvesNoBandAndSaysSo) {
@@ -67,7 +63,7 @@ TEST_F(IngestPlausibility, ShortRaitaRunResolvesNoBandAndSaysSo) {
   EXPECT_DOUBLE_EQ(run.provenance.resolvable_min_wavelength_m, 70);
   EXPECT_NEAR(run.provenance.resolvable_max_wavelength_m, 2.25, 1e-9);
   ASSERT_EQ(run.bands.size(), 4u);  // D1, D2, D3 level, D3 alignment
-  for (const auto& b : run.bands) EXPECT_EQ(b.coverage, dsp::Coverage::kUnresolved) << b.Label();
+  for (const auto& b : run.bands) EXPECT_STREQ(b.Coverage(), "not resolved") << b.Label();
 
   const auto r = RunTrackwave("ingest tests/data/io/raita_layout_sample.csv --profile raita-tg-master --db " +
                                   (dir_ / "t.db").string(), dir_);
@@ -96,7 +92,7 @@ TEST_F(IngestPlausibility, NyquistComesFromTheSourceSpacingNotTheResampledGrid) 
   EXPECT_DOUBLE_EQ(run.provenance.resolvable_min_wavelength_m, 2.0);
   EXPECT_NEAR(run.resolvable.max_m, 2000.0, 1e-9);
   // Every standard band lies in 2-2000 m.
-  for (const auto& b : run.bands) EXPECT_EQ(b.coverage, dsp::Coverage::kResolved) << b.Label();
+  for (const auto& b : run.bands) EXPECT_TRUE(b.Resolved()) << b.Label();
   const auto native = (dir_ / "quarter.csv").string();
   WriteSpaced(native, 0.25, 801);
   EXPECT_DOUBLE_EQ(PrepareRun(native, io::CanonicalProfile()).resolvable.min_m, 0.5);
@@ -107,9 +103,12 @@ TEST_F(IngestPlausibility, AShortRecordResolvesD1ButNotD3) {
   WriteSpaced(file, 0.25, 201);  // 50 m
   const auto run = PrepareRun(file, io::CanonicalProfile());
   ASSERT_EQ(run.bands.size(), 3u);  // level only: D1, D2, D3
-  EXPECT_EQ(run.bands[0].coverage, dsp::Coverage::kResolved);
-  EXPECT_EQ(run.bands[1].coverage, dsp::Coverage::kPartial);
-  EXPECT_EQ(run.bands[2].coverage, dsp::Coverage::kUnresolved);
+  // The same measure as analyze (scoring::BandCoverage): D2 25-50 m of 25-70 m is 2/3 of its
+  // octaves (analysed, with a warning), D3 none.
+  EXPECT_STREQ(run.bands[0].Coverage(), "resolved");
+  EXPECT_STREQ(run.bands[1].Coverage(), "partly resolved");
+  EXPECT_NEAR(run.bands[1].coverage, std::log(50.0 / 25) / std::log(70.0 / 25), 1e-9);
+  EXPECT_STREQ(run.bands[2].Coverage(), "not resolved");
   EXPECT_EQ(run.bands[2].Label(), "D3 (70-150 m)");
 }
 
@@ -161,6 +160,49 @@ TEST_F(IngestPlausibility, BundledSamplesPassWithoutWarnings) {
       EXPECT_NE(rep.kind, "suspect_units") << file;
     }
   }
+}
+
+TEST(RecordingDate, TheFormatsRealExportsUseBecomeIso) {
+  EXPECT_EQ(NormaliseRecordingDate("22/11/2022 7:44:40 AM"), "2022-11-22");  // the RAITA TG Master export
+  EXPECT_EQ(NormaliseRecordingDate("3/5/2025 10:12:00 PM"), "2025-05-03");   // day first
+  EXPECT_EQ(NormaliseRecordingDate("15.10.2025"), "2025-10-15");
+  EXPECT_EQ(NormaliseRecordingDate("15.10.2025 23:59"), "2025-10-15");
+  EXPECT_EQ(NormaliseRecordingDate("2026-11-20"), "2026-11-20");
+  EXPECT_EQ(NormaliseRecordingDate("2026-11-20T06:30:00Z"), "2026-11-20");
+  EXPECT_EQ(NormaliseRecordingDate(" 2026-11-20 06:30:00.25 "), "2026-11-20");
+  for (const char* bad : {"11/22/2022", "29.2.2027", "31/4/2025", "2025-10-15x", "15.10.25", "15/10.2025",
+                          "yesterday", "22/11/2022 25:00", "22/11/2022 13:00 PM", "15.10.20255"})
+    EXPECT_FALSE(NormaliseRecordingDate(bad)) << bad;
+}
+
+TEST_F(IngestPlausibility, RaitaDatesAreStoredAsIsoAndUnreadableOnesRefused) {
+  const auto run = PrepareRun(kRaitaSample, io::BuiltinProfileByName("raita-tg-master"));
+  EXPECT_EQ(run.record.metadata.at("date"), "2025-05-03");
+  EXPECT_EQ(run.record.metadata.at("date_as_exported"), "3/5/2025 10:12:00 AM");
+  const auto bad = dir_ / "bad_date.csv";
+  WriteSpaced(bad, 0.25, 400, "# date: 2025-13-01\n");
+  try {
+    PrepareRun(bad.string(), io::CanonicalProfile());
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("bad_date.csv: date \"2025-13-01\": expected a date YYYY-MM-DD, D.M.YYYY or D/M/YYYY"),
+              std::string::npos) << msg;
+  }
+  // --date overrides an unreadable file date; the stored run is dated, so trend takes it.
+  const auto db = (dir_ / "t.db").string();
+  auto r = RunTrackwave("ingest " + bad.string() + " --db " + db, dir_);
+  EXPECT_EQ(r.status, 1);
+  r = RunTrackwave("ingest " + bad.string() + " --date 2025-01-02 --db " + db + " --format json", dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = RunTrackwave("ingest tests/data/io/raita_layout_sample.csv --profile raita-tg-master --db " + db, dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = RunTrackwave("runs --db " + db + " --format json", dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto runs = nlohmann::json::parse(r.out)["runs"];
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_EQ(runs[0]["recorded_date"], "2025-01-02");
+  EXPECT_EQ(runs[1]["recorded_date"], "2025-05-03");
 }
 
 }  // namespace

@@ -23,7 +23,12 @@ using MetadataOverrides = std::map<std::string, std::string>;
 struct BandResolution {
   dsp::Band band;
   std::string group;  ///< "longitudinal level", "alignment", or "" for D1/D2 (both groups)
-  dsp::Coverage coverage = dsp::Coverage::kUnresolved;
+  /// scoring::BandCoverage: the share of the band's octaves inside the range (analyze's measure).
+  double coverage = 0;
+  /// "resolved" (1), "partly resolved" (analysed with a warning), "not resolved" (below
+  /// scoring::kMinBandCoverage: analyze shows n/a).
+  const char* Coverage() const;
+  bool Resolved() const { return coverage >= 1.0 - 1e-9; }
   std::string Label() const;  ///< "D1 (3-25 m)", "D3 alignment (70-200 m)"
 };
 

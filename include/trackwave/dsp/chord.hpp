@@ -23,12 +23,6 @@ struct WavelengthRange {
   bool Empty() const { return !(min_m < max_m); }
 };
 
-/// How much of a wavelength band [band_min_m, band_max_m] a resolvable range covers.
-enum class Coverage { kResolved, kPartial, kUnresolved };
-const char* ToString(Coverage c);  ///< "resolved", "partly resolved", "not resolved"
-/// kResolved: the band lies within the range; kPartial: they overlap; kUnresolved: otherwise
-/// (always for an empty range).
-Coverage BandCoverage(const WavelengthRange& range, double band_min_m, double band_max_m);
 
 /// The longest wavelength a chord of length L passes with a gain of at least 0.5 (half
 /// amplitude): lambda such that 1 - cos(pi L / lambda) = 0.5, i.e. lambda = 3 L.
