@@ -73,3 +73,7 @@ add_test(NAME Layering.AnIncludeAgainstTheLayersIsRefused
           -DRULES=${PROJECT_BINARY_DIR}/layering_rules.cmake -P ${PROJECT_SOURCE_DIR}/cmake/CheckLayering.cmake)
 set_tests_properties(Layering.AnIncludeAgainstTheLayersIsRefused PROPERTIES
   PASS_REGULAR_EXPRESSION "src/dsp/bad.cpp: module dsp includes trackwave/store/")
+# Output plausibility (session 8): what analyze, sections and report say about a run.
+trackwave_test(output_plausibility_test SOURCES cli/output_plausibility_test.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(output_plausibility_test trackwave)
+target_compile_definitions(output_plausibility_test PRIVATE TRACKWAVE_EXE="$<TARGET_FILE:trackwave>")

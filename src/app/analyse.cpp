@@ -31,6 +31,7 @@ AnalysisPlan MakeAnalysisPlan(store::Database& db, const AnalysisRequest& req) {
     plan.thresholds = StoredThresholds(db, req.threshold_table);
   } else if (req.thresholds_policy == Policy::kIfStored && db.LoadThresholdTable("")) {
     plan.thresholds = StoredThresholds(db, "");
+    plan.thresholds_by_default = true;
   } else {
     plan.thresholds.label = "no threshold table";  // empty table: statistics and defect limits only
   }

@@ -13,7 +13,9 @@ void AddAnalysisOptions(po::options_description& opts) {
       "band filter gain: single (Butterworth gain, -3 dB at the band edges) or squared (as a forward-backward filter)")(
       "thresholds", po::value<std::string>(),
       "threshold CSV (speed_kmh,sensitive_wavelength_m,management_amplitude_mm); stored in the database once per "
-      "content (default: the newest stored table; with --vehicle, no table scoring unless given)")(
+      "content (default: the newest stored table, with --vehicle too, so that a re-analysis keeps the table findings)")(
+      "no-thresholds", "no table scoring even when a table is stored (statistics, limits and the --vehicle response "
+      "only); the run's stored table findings are then replaced")(
       "limits", po::value<std::string>(), "isolated-defect limits CSV")(
       "line-speeds", po::value<std::string>(), "line-speed CSV (from_m,to_m,speed_kmh)")(
       "line-speed-kmh", po::value<double>(), "one line speed for the whole run [km/h]");
@@ -35,6 +37,11 @@ app::AnalysisRequest AnalysisRequestFromArgs(const po::variables_map& vm) {
   if (vm.count("limits")) request.limits_file = vm["limits"].as<std::string>();
   if (vm.count("thresholds")) request.thresholds_file = vm["thresholds"].as<std::string>();
   if (vm.count("threshold-table")) request.threshold_table = vm["threshold-table"].as<std::string>();
+  if (vm.count("no-thresholds") && (request.thresholds_file || !request.threshold_table.empty()))
+    throw UsageError("--no-thresholds and --thresholds/--threshold-table: give one of them");
+  // The newest stored table by default (with --vehicle too); none only when asked for.
+  request.thresholds_policy = vm.count("no-thresholds") ? app::AnalysisRequest::Thresholds::kOnlyIfGiven
+                                                        : app::AnalysisRequest::Thresholds::kIfStored;
   return request;
 }
 

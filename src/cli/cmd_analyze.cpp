@@ -119,7 +119,7 @@ int RunAnalyze(const std::vector<std::string>& args, Context& ctx) {
       "analyze", "section statistics (D1/D2/D3), scoring against management thresholds and defect limits, and "
       "scoring by the vehicle model's predicted carbody response",
       "trackwave analyze --db DB (--run ID [--run ID2 ...] | --all) [--section-m 200] [--filter-response single|squared] "
-      "[--thresholds F | --threshold-table NAME] [--limits F] [--line-speeds F | --line-speed-kmh V] [--vehicle V.toml "
+      "[--thresholds F | --threshold-table NAME | --no-thresholds] [--limits F] [--line-speeds F | --line-speed-kmh V] [--vehicle V.toml "
       "[--track rigid|flexible|FILE] [--engine frf|time|auto] [--response-band MIN:MAX] [--travel increasing|decreasing] "
       "[--allowable-ms2 A] [--allowable-lateral-ms2 A]] [--format table|json]",
       "trackwave analyze --db track.db --run 1 --thresholds sample_data/thresholds_paper_table3.csv "
@@ -145,10 +145,8 @@ int RunAnalyze(const std::vector<std::string>& args, Context& ctx) {
 
   app::AnalysisRequest request = AnalysisRequestFromArgs(vm);
   const bool by_response = vm.count("vehicle") > 0;
-  // Table scoring when a table is given (or, without --vehicle, one is stored); response
-  // scoring with --vehicle; with neither, statistics and limits and a warning.
-  request.thresholds_policy = by_response ? app::AnalysisRequest::Thresholds::kOnlyIfGiven
-                                          : app::AnalysisRequest::Thresholds::kIfStored;
+  // Table scoring with the table given, else the newest stored one (--no-thresholds: none);
+  // response scoring with --vehicle; with neither, statistics and limits and a warning.
   app::ResponseRequest rreq;
   if (by_response) {
     rreq.vehicle_file = vm["vehicle"].as<std::string>();
@@ -232,12 +230,16 @@ int RunAnalyze(const std::vector<std::string>& args, Context& ctx) {
              "not scored"},
             {"findings", r.findings.size()}};
     }
-    report.push_back({{"run_id", o.run_id}, {"sections", result.section_count}, {"findings", fj}, {"warnings", warnings},
+    report.push_back({{"run_id", o.run_id}, {"sections", result.section_count}, {"thresholds", plan.thresholds.label},
+                      {"thresholds_by_default", plan.thresholds_by_default}, {"findings", fj}, {"warnings", warnings},
                       {"response", rj}});
     if (format == "table") {
       const auto by_sev = app::CountBySeverity(result);
-      ctx.out << fmt::format("run {}: {} sections of {:g} m scored against {}: {} findings ({} urgent, {} action, {} watch)\n",
+      ctx.out << fmt::format("run {}: {} sections of {:g} m scored against {}{}: {} findings ({} urgent, {} action, {} watch)\n",
                              o.run_id, result.section_count, plan.options.section_m, plan.thresholds.label,
+                             plan.thresholds_by_default ? ", the newest stored table (--threshold-table picks another, "
+                                                          "--no-thresholds none)"
+                                                        : "",
                              result.findings.size(), by_sev[3], by_sev[2], by_sev[1]);
       for (const auto& f : result.findings) ctx.out << FindingLine(f) << "\n";
       for (const auto& w : result.warnings) ctx.out << "  warning: " << w << "\n";

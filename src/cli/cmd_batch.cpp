@@ -21,7 +21,7 @@ int RunBatch(const std::vector<std::string>& args, Context& ctx) {
   const CommandSpec spec{
       "batch", "process every file of an inbox: ingest, analyse, store PSDs, move to done or quarantine",
       "trackwave batch --inbox DIR --db DB --done DIR --quarantine DIR [--profile NAME | --profile-map F] "
-      "[--thresholds F] [--limits F] [--line-speeds F | --line-speed-kmh V] [--vehicle V] [--report-dir DIR] [--jobs N] "
+      "[--thresholds F | --no-thresholds] [--limits F] [--line-speeds F | --line-speed-kmh V] [--vehicle V] [--report-dir DIR] [--jobs N] "
       "[--summary F.json] [--wait] "
       "[--format table|json]",
       "trackwave batch --inbox /srv/tw/inbox --db /srv/tw/track.db --done /srv/tw/done --quarantine /srv/tw/quarantine "
@@ -56,6 +56,8 @@ int RunBatch(const std::vector<std::string>& args, Context& ctx) {
     if (options.jobs < 1 || options.jobs > 256) throw UsageError(fmt::format("--jobs {}: expected 1 to 256", options.jobs));
   }
   const app::AnalysisRequest request = AnalysisRequestFromArgs(vm);
+  if (vm.count("no-thresholds") && !vm.count("vehicle"))
+    throw UsageError("--no-thresholds needs --vehicle (without either a table or a vehicle, batch has nothing to score)");
   if (vm.count("profile")) {
     try {
       options.profile = io::BuiltinProfileByName(vm["profile"].as<std::string>());
@@ -90,10 +92,9 @@ int RunBatch(const std::vector<std::string>& args, Context& ctx) {
   store::Database db(db_path);
   trace::Mark("database open");
   if (vm.count("vehicle")) {
-    // Response scoring; table scoring too when a table is given.
-    auto req = request;
-    req.thresholds_policy = app::AnalysisRequest::Thresholds::kOnlyIfGiven;
-    options.analysis = app::MakeAnalysisPlan(db, req);
+    // Response scoring; table scoring too with the table given or the newest stored one, as
+    // analyze (--no-thresholds: none).
+    options.analysis = app::MakeAnalysisPlan(db, request);
     app::ResponseRequest rreq;
     rreq.vehicle_file = vm["vehicle"].as<std::string>();
     options.response = app::MakeResponsePlan(rreq, *options.analysis);

@@ -20,8 +20,9 @@ struct AnalysisRequest {
   std::optional<std::string> thresholds_file;  ///< a threshold CSV; else a stored table
   std::string threshold_table;                 ///< stored table by id or name; "" = the newest
   /// How a missing table is handled: kRequired throws; kIfStored takes the newest stored table
-  /// if there is one, else skips the long-wave scoring with a warning; kOnlyIfGiven uses a table
-  /// only when thresholds_file or threshold_table names one (response scoring instead).
+  /// if there is one, else skips the long-wave scoring with a warning (analyze and batch, with
+  /// --vehicle too); kOnlyIfGiven uses a table only when thresholds_file or threshold_table names
+  /// one (--no-thresholds: the response scoring, statistics and limits only).
   enum class Thresholds { kRequired, kIfStored, kOnlyIfGiven } thresholds_policy = Thresholds::kRequired;
   std::optional<std::string> limits_file;
   std::optional<std::string> line_speeds_file;
@@ -31,6 +32,8 @@ struct AnalysisRequest {
 
 struct AnalysisPlan {
   ThresholdChoice thresholds;
+  /// The newest stored table, taken because none was named (kIfStored): the CLI says so.
+  bool thresholds_by_default = false;
   LimitChoice limits;
   scoring::SpeedSource speeds;
   scoring::AnalysisOptions options;
