@@ -259,7 +259,18 @@ class Pipeline {
     return out;
   }
 
-  // The whole result of the file, in file order; blocks until it is ready.
+  // The file's analysis and alignment (or its error), once they are ready; its PSDs may still
+  // be computed. Take() must follow.
+  Computed TakeAnalysis(std::size_t index) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    ready_.wait(lock, [&] { return slots_[index].analysed; });
+    Computed out;
+    MoveAnalysis(slots_[index].c, out);
+    return out;
+  }
+
+  // The rest of the file's result (its PSDs, or the error computing them), in file order;
+  // blocks until it is ready. Every slot is taken: the workers wait for it.
   Computed Take(std::size_t index) {
     std::unique_lock<std::mutex> lock(mutex_);
     ready_.wait(lock, [&] { return slots_[index].done; });
@@ -283,7 +294,9 @@ class Pipeline {
 
  private:
   struct Slot {
-    bool prepared = false, done = false;
+    bool prepared = false;  ///< read: the writer may store the run
+    bool analysed = false;  ///< analysed (and aligned): the writer may store the analysis
+    bool done = false;      ///< and its PSDs computed
     Computed c;
   };
 
@@ -325,6 +338,7 @@ class Pipeline {
       Slot& slot = slots_[index];
       slot.c = std::move(c);
       slot.prepared = true;
+      slot.analysed = done;
       slot.done = done;
     }
     ready_.notify_all();
@@ -380,20 +394,6 @@ class Pipeline {
     c.run = run;
     // The writer stores the run meanwhile (with --jobs 1 it waits: one core, one step at a time).
     if (!serial_) Publish(index, Computed(c), false);
-    // The PSDs beside the analysis: the analysis's threads take one channel at a time, so a
-    // spare core would otherwise idle at its end.
-    std::vector<store::StoredPsd> psds;
-    std::exception_ptr psd_error;
-    auto compute_psds = [&] {
-      try {
-        psds = GeometryPsds(run->record, options_->psd);
-        trace::Mark("psds done");
-      } catch (...) {
-        psd_error = std::current_exception();
-      }
-    };
-    std::thread psd_thread;
-    if (!serial_) psd_thread = std::thread(compute_psds);
     {
       const unsigned threads = StepThreads();
       // A run of a track with a stored run is aligned here, against the earliest of them (read
@@ -437,27 +437,27 @@ class Pipeline {
       });
     }
     trace::Mark("analysis done");
-    if (psd_thread.joinable()) psd_thread.join();
-    else compute_psds();
-    if (c.error.empty() && !c.fatal && psd_error) Guard(c, [&] { std::rethrow_exception(psd_error); });
-    c.psds = std::move(psds);
     if (!c.error.empty() || c.fatal) {
       c.analysis.reset();
       c.response.reset();
-      c.psds.clear();
     }
+    // The PSDs after the analysis, on this thread: the writer stores the analysis meanwhile
+    // (the PSDs are stored last, before the commit). Computed beside the analysis, they
+    // would take the cores the analyses need, and the last file's would finish no earlier.
+    // With --jobs 1 the writer hears of the file only once it is complete.
+    if (!serial_) PublishAnalysis(index, c);
+    if (c.error.empty() && !c.fatal) Guard(c, [&] {
+      c.psds = GeometryPsds(run->record, options_->psd);
+      trace::Mark("psds done");
+    });
+    if (!c.error.empty() || c.fatal) c.psds.clear();
     c.run.reset();  // the writer holds its own reference while it needs one
     {
       std::lock_guard<std::mutex> lock(mutex_);
       Slot& slot = slots_[index];
-      slot.c.analysis = std::move(c.analysis);
-      slot.c.response = std::move(c.response);
+      if (!slot.analysed) MoveAnalysis(c, slot.c);  // serial: all at once
       slot.c.psds = std::move(c.psds);
-      slot.c.reference_looked_up = c.reference_looked_up;
-      slot.c.reference = c.reference;
-      slot.c.alignment = std::move(c.alignment);
-      slot.c.alignment_error = c.alignment_error;
-      slot.c.error = c.error;
+      slot.c.error = c.error;  // a PSD that failed: the writer rolls the file back
       slot.c.fatal = c.fatal;
       if (!slot.prepared) {  // serial: the first the writer hears of this file
         slot.c.path = c.path;
@@ -465,7 +465,28 @@ class Pipeline {
         slot.c.run = run;
         slot.prepared = true;
       }
+      slot.analysed = true;
       slot.done = true;  // slot.c.run stays until the writer has taken it
+    }
+    ready_.notify_all();
+  }
+
+  static void MoveAnalysis(Computed& from, Computed& to) {
+    to.analysis = std::move(from.analysis);
+    to.response = std::move(from.response);
+    to.reference_looked_up = from.reference_looked_up;
+    to.reference = from.reference;
+    to.alignment = std::move(from.alignment);
+    to.alignment_error = from.alignment_error;
+    to.error = from.error;
+    to.fatal = from.fatal;
+  }
+
+  void PublishAnalysis(std::size_t index, Computed& c) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      MoveAnalysis(c, slots_[index].c);
+      slots_[index].analysed = true;
     }
     ready_.notify_all();
   }
@@ -581,6 +602,7 @@ BatchSummary ProcessInbox(store::Database& db, const BatchOptions& options, Inbo
     BatchFile out;
     out.file = c.path;
     bool taken = false;  // every slot is taken, whatever happens: the workers wait for it
+    bool committed = false;
     if (c.error.empty()) {
       try {
         store::WriteTransaction tx(db);
@@ -589,14 +611,12 @@ BatchSummary ProcessInbox(store::Database& db, const BatchOptions& options, Inbo
                               : StorePreparedRun(db, *c.run);
         trace::Mark("run stored");
         out.run_id = stored.run_id;
-        Computed rest = pipeline.Take(k);
-        trace::Mark("results taken");
-        taken = true;
+        Computed rest = pipeline.TakeAnalysis(k);
+        trace::Mark("analysis taken");
         if (rest.fatal) std::rethrow_exception(rest.fatal);
         if (!rest.error.empty()) throw InputError(rest.error);  // rolls the run back
         c.analysis = std::move(rest.analysis);
         c.response = std::move(rest.response);
-        c.psds = std::move(rest.psds);
         bool aligned = false;
         std::optional<TrackRecord> to_analyse;  // when the worker's analysis does not stand
         if (!stored.duplicate) {
@@ -646,12 +666,17 @@ BatchSummary ProcessInbox(store::Database& db, const BatchOptions& options, Inbo
             }
           }
           trace::Mark("analysis stored");
-          StorePsds(db, stored.run_id, c.psds);
         }
+        Computed last = pipeline.Take(k);
+        trace::Mark("psds taken");
+        taken = true;
+        if (last.fatal) std::rethrow_exception(last.fatal);
+        if (!last.error.empty()) throw InputError(last.error);  // rolls the file back
+        if (!stored.duplicate) StorePsds(db, stored.run_id, last.psds);
         trace::Mark("results stored");
         tx.Commit();
         trace::Mark("committed");
-        if (checkpointer) checkpointer->Committed();
+        committed = true;
       } catch (const std::exception& e) {
         if (!IsFileError(e)) throw;  // the database failed: the file stays in the inbox
         if (!taken) pipeline.Take(k);
@@ -683,6 +708,9 @@ BatchSummary ProcessInbox(store::Database& db, const BatchOptions& options, Inbo
       MoveInto(c.path, options.done);
     }
     trace::Mark("file moved");
+    // After the move: a rename waits for the file system's journal, which the checkpoint's
+    // sync holds.
+    if (committed && checkpointer) checkpointer->Committed();
     if (progress) progress(k, files.size(), out);
     summary.files.push_back(out);
   }
