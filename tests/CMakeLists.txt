@@ -2,16 +2,20 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 trackwave_test(core_test SOURCES core/channel_test.cpp core/date_test.cpp core/numbers_test.cpp core/paths_test.cpp LIBS trackwave::core)
-trackwave_test(io_test SOURCES io/reader_test.cpp io/profile_test.cpp LIBS trackwave::io)
+trackwave_test(io_test SOURCES io/reader_test.cpp io/profile_test.cpp io/plausibility_test.cpp LIBS trackwave::io)
 trackwave_test(dsp_test
   SOURCES dsp/masked_test.cpp dsp/fft_test.cpp dsp/welch_test.cpp dsp/bandpass_test.cpp dsp/spectra_test.cpp
           dsp/generator_test.cpp dsp/chord_test.cpp
   LIBS trackwave::dsp)
-trackwave_test(scoring_test SOURCES scoring/analysis_test.cpp scoring/tables_test.cpp LIBS trackwave::scoring)
+trackwave_test(scoring_test SOURCES scoring/analysis_test.cpp scoring/tables_test.cpp scoring/resolution_test.cpp LIBS trackwave::scoring)
 trackwave_test(compare_test SOURCES compare/alignment_test.cpp compare/trend_test.cpp LIBS trackwave::compare trackwave::io)
 trackwave_test(store_test SOURCES store/database_test.cpp store/schema_test.cpp store/sample_codec_test.cpp store/section_status_column_test.cpp LIBS trackwave::store SQLiteCpp)
 target_include_directories(store_test PRIVATE ${PROJECT_SOURCE_DIR}/src/store)  # schema.hpp, private to the store
 trackwave_test(app_test SOURCES app/app_test.cpp app/batch_test.cpp app/merge_test.cpp LIBS trackwave::app)
+# Input plausibility (session 8): resolvable range, units, spikes, dates, profile recognition.
+trackwave_test(ingest_plausibility_test SOURCES app/ingest_plausibility_test.cpp LIBS trackwave::app nlohmann_json::nlohmann_json)
+add_dependencies(ingest_plausibility_test trackwave)
+target_compile_definitions(ingest_plausibility_test PRIVATE TRACKWAVE_EXE="$<TARGET_FILE:trackwave>")
 trackwave_test(cli_test SOURCES cli/cli_test.cpp LIBS trackwave::store)
 add_dependencies(cli_test trackwave)
 target_compile_definitions(cli_test PRIVATE TRACKWAVE_EXE="$<TARGET_FILE:trackwave>")
