@@ -3,10 +3,12 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "common.hpp"
 #include "trackwave/app/align.hpp"
+#include "trackwave/app/formats.hpp"
 #include "trackwave/app/ingest.hpp"
 #include "trackwave/core/date.hpp"
 #include "trackwave/core/error.hpp"
@@ -52,12 +54,16 @@ int RunIngest(const std::vector<std::string>& args, Context& ctx) {
       "date", po::value<std::string>(), "recording date YYYY-MM-DD (overrides the file's and the file name's)")(
       "align", "align each new run onto its reference run (the earliest of its line and track)")(
       "format", po::value<std::string>()->default_value("table"), "output: table or json");
-  AddProfileOptions(opts);
+  AddProfileOptions(opts, "recognised from each file's header, as batch does");
   po::positional_options_description pos;
   pos.add("files", -1);
   auto vm = ParseArgs(spec, args, opts, &pos, ctx);
   const auto format = CheckFormat(vm["format"].as<std::string>(), {"table", "json"});
-  const io::ReaderProfile profile = ResolveProfile(vm);
+  // Without --profile/--profile-file each file's profile is recognised from its header by the
+  // function batch uses (app::RecogniseProfile); a file that fits none is read as trackwave-csv,
+  // so that its error is the reader's own, and the profiles tried are named.
+  const bool recognise = !vm.count("profile") && !vm.count("profile-file");
+  const io::ReaderProfile given = ResolveProfile(vm);
   const auto files = vm["files"].as<std::vector<std::string>>();
   app::MetadataOverrides overrides;
   for (const char* key : {"line", "track", "vehicle"})
@@ -75,7 +81,17 @@ int RunIngest(const std::vector<std::string>& args, Context& ctx) {
     const auto& file = files[k];
     ctx.Progress(fmt::format("[{}/{}] {}", k + 1, files.size(), file));
     nlohmann::json item{{"file", file}};
+    bool unrecognised = false;
     try {
+      io::ReaderProfile profile = given;
+      if (recognise) {
+        try {
+          profile = app::RecogniseProfile(file);
+        } catch (const InputError&) {
+          unrecognised = true;  // read as trackwave-csv below: its error says what is wrong
+        }
+      }
+      item["profile"] = profile.name;
       const auto outcome = app::IngestFile(db, file, profile, overrides);
       if (outcome.duplicate) {
         item["status"] = "duplicate";
@@ -118,9 +134,13 @@ int RunIngest(const std::vector<std::string>& args, Context& ctx) {
             range.Empty() ? fmt::format("resolves no wavelength (short end {:g} m, long end {:g} m: {})", range.min_m,
                                         range.max_m, range.source)
                           : fmt::format("resolves {:g}-{:g} m ({})", range.min_m, range.max_m, range.source);
-        ctx.out << fmt::format("{}: ingested as run {}: {} rows, {} samples in {} segment(s), {:.2f}-{:.2f} m, "
+        // The profile is named when it was recognised as another than the default.
+        const std::string recognised = recognise && profile.name != given.name
+                                           ? fmt::format(" (profile {}, recognised from the header)", profile.name)
+                                           : "";
+        ctx.out << fmt::format("{}: ingested as run {}{}: {} rows, {} samples in {} segment(s), {:.2f}-{:.2f} m, "
                                "direction {}, {}\n",
-                               file, id, rec.source_rows, rec.SampleCount(), rec.segments.size(),
+                               file, id, recognised, rec.source_rows, rec.SampleCount(), rec.segments.size(),
                                rec.segments.front().start_chainage_m, rec.segments.back().end_chainage_m(),
                                ToString(rec.travel_direction), resolves);
         if (!lacking.empty()) ctx.out << fmt::format("  bands: {}\n", fmt::join(lacking, ", "));
@@ -139,9 +159,14 @@ int RunIngest(const std::vector<std::string>& args, Context& ctx) {
       if (!dynamic_cast<const InputError*>(&e) && !dynamic_cast<const NumericalError*>(&e)) throw;
       ++failures;
       ctx.ProgressDone();
+      std::string msg = e.what();
+      std::error_code ec;
+      if (unrecognised && std::filesystem::is_regular_file(file, ec))
+        msg += fmt::format(" (read as {}: the header fits none of the built-in profiles {}; give --profile NAME or "
+                           "--profile-file F)", given.name, fmt::join(BuiltinProfileNames(), ", "));
       item["status"] = "error";
-      item["error"] = e.what();
-      ctx.err << "trackwave: error: " << e.what() << "\n";
+      item["error"] = msg;
+      ctx.err << "trackwave: error: " << msg << "\n";
     }
     report.push_back(item);
   }

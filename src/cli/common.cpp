@@ -55,10 +55,10 @@ std::vector<std::string> BuiltinProfileNames() {
   return names;
 }
 
-void AddProfileOptions(po::options_description& options) {
+void AddProfileOptions(po::options_description& options, const std::string& default_text) {
   options.add_options()("profile", po::value<std::string>(),
                         ("built-in reader profile: " + fmt::format("{}", fmt::join(BuiltinProfileNames(), ", ")) +
-                         " (default trackwave-csv)").c_str())(
+                         " (default " + default_text + ")").c_str())(
       "profile-file", po::value<std::string>(), "reader profile TOML file for another layout (docs/formats.md)");
 }
 

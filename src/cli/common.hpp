@@ -115,7 +115,8 @@ void AddAnalysisOptions(po::options_description& options);
 app::AnalysisRequest AnalysisRequestFromArgs(const po::variables_map& vm);
 
 /// Adds the --profile/--profile-file options.
-void AddProfileOptions(po::options_description& options);
+/// `default_text`: what happens without either option (the help's "(default ...)").
+void AddProfileOptions(po::options_description& options, const std::string& default_text = "trackwave-csv");
 
 using CommandFn = std::function<int(const std::vector<std::string>&, Context&)>;
 

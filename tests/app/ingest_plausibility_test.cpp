@@ -205,5 +205,29 @@ TEST_F(IngestPlausibility, RaitaDatesAreStoredAsIsoAndUnreadableOnesRefused) {
   EXPECT_EQ(runs[1]["recorded_date"], "2025-05-03");
 }
 
+TEST_F(IngestPlausibility, IngestRecognisesTheProfileAsBatchDoes) {
+  const auto db = (dir_ / "t.db").string();
+  auto r = RunTrackwave("ingest tests/data/io/raita_layout_sample.csv sample_data/line_a_up.csv --db " + db, dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("raita_layout_sample.csv: ingested as run 1 (profile raita-tg-master, recognised from the "
+                       "header): 11 rows"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("line_a_up.csv: ingested as run 2: "), std::string::npos) << r.out;  // the default: unchanged
+  // A layout that fits no profile: the default reader's own error, and the profiles tried.
+  {
+    std::ofstream s(dir_ / "other.csv", std::ios::binary);
+    s << "Position,Hoehe links\n0,1\n";
+  }
+  r = RunTrackwave("ingest " + (dir_ / "other.csv").string() + " --db " + db + " --format json", dir_);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("other.csv: line 1, column 1: unknown column \"Position\""), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("the header fits none of the built-in profiles cn-inspection-gbk, raita-tg-master, "
+                       "trackwave-csv; give --profile NAME or --profile-file F"), std::string::npos) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["files"][0]["profile"], "trackwave-csv");
+  // An explicit --profile is used as given, without recognition.
+  r = RunTrackwave("ingest tests/data/io/raita_layout_sample.csv --profile trackwave-csv --db " + (dir_ / "u.db").string(), dir_);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.err.find("fits none"), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace trackwave::app
