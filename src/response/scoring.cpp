@@ -309,6 +309,7 @@ ResponseAnalysis ScoreResponse(const TrackRecord& record, const ResponseOptions&
     out.sections.push_back(sr);
   };
   std::map<double, long long> speed_use;
+  long long linear_outside = 0;  // frf sections outside_model (a linear wheel lift), of out.outside_model_sections
   const double h0 = record.segments.front().spacing_m;
   const double expected = L / h0;
   for (std::size_t k = 0; k < section_total; ++k) {
@@ -363,8 +364,26 @@ ResponseAnalysis ScoreResponse(const TrackRecord& record, const ResponseOptions&
     sr.status = SectionStatus::kScored;
     fill_section(sr, ps, r, best->k0, best->k1);
     ++speed_use[sr.speed_ms];
-    // auto: the time engine for the sections at or above the watch level.
-    if (options.engine == Engine::kAuto && sr.severity > 0) {
+    // A linear wheel load at or below 0 (unloading >= 1): the wheel would lift, contact is lost
+    // and the linear model (contact always closed) does not hold there: its wheel loads, Q/P and
+    // the carbody response that goes with them are not results about the track (a 500 mm spike
+    // gave unloading 81 and a wheel load of -5541 kN, and the section read ok).
+    const bool linear_lift = options.engine != Engine::kTime && sr.max_unloading_ratio >= 1.0;
+    // auto: the time engine (loss of contact modelled) for the sections at or above the watch
+    // level and for those where the linear model lifts a wheel.
+    if (options.engine == Engine::kFrf && linear_lift) {
+      sr.status = SectionStatus::kOutsideModel;
+      sr.reason = fmt::format(
+          "frf engine: the linear wheel load reaches {:.0f} kN (unloading {:.2f} >= 1): the wheel would lift, contact "
+          "is lost and the linear model does not hold (docs/model.md \"Range of validity\"); score it with --engine "
+          "time or auto",
+          1e-3 * sr.min_wheel_load_n, sr.max_unloading_ratio);
+      ++out.outside_model_sections;
+      ++linear_outside;
+      out.sections.push_back(sr);
+      continue;
+    }
+    if (options.engine == Engine::kAuto && (sr.severity > 0 || linear_lift)) {
       const double h = ps.input.spacing_m;
       const auto& lv = linear_at(sr.speed_ms);
       const double settle = std::max(ps.lead_in_m, lv.MemoryS(1e-3) * sr.speed_ms);  // start transient below 1e-3
@@ -441,20 +460,22 @@ ResponseAnalysis ScoreResponse(const TrackRecord& record, const ResponseOptions&
     if (longest)
       out.warnings.push_back(fmt::format(
           "wheel lift (a wheel load of 0) in {} scored section{}: longest {:.1f} ms at {:.0f}-{:.0f} m ({} engine); Q/P "
-          "there is over the wheels in contact and overstated near lift (linear creep, not limited by friction){} "
+          "there is over the wheels in contact and overstated near lift (linear creep, not limited by friction) "
           "(docs/model.md \"Wheel lift\")",
           lifted, lifted == 1 ? "" : "s", 1e3 * longest->wheel_lift_s, longest->section_start_m, longest->section_end_m,
-          longest->engine,
-          longest->engine == "frf"
-              ? "; the frf engine has no loss of contact, so its wheel loads there are not valid: check with --engine "
-                "time --track flexible, or a --response-band whose lower edge is above v / 45 Hz"
-              : ""));
+          longest->engine));
   }
-  if (out.outside_model_sections > 0)
+  if (out.outside_model_sections > linear_outside)
     out.warnings.push_back(fmt::format(
         "{} sections not scored (outside_model): the time engine's run left the model's range of validity (a wheelset "
         "beyond the flange clearance of {:.1f} mm, or a non-finite state; docs/model.md \"Range of validity\")",
-        out.outside_model_sections, units::MToMm(options.vehicle.flange_clearance_m)));
+        out.outside_model_sections - linear_outside, units::MToMm(options.vehicle.flange_clearance_m)));
+  if (linear_outside > 0)
+    out.warnings.push_back(fmt::format(
+        "{} sections not scored (outside_model): the frf engine's linear wheel load reaches 0 there (unloading >= 1: "
+        "the wheel would lift, the linear model does not hold; docs/model.md \"Range of validity\"); score them with "
+        "--engine time or auto",
+        linear_outside));
   if (out.not_converged_sections > 0)
     out.warnings.push_back(fmt::format("{} sections not scored (not_converged): time-engine steps did not converge",
                                        out.not_converged_sections));

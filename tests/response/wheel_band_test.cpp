@@ -36,9 +36,18 @@ struct WheelSummary {
   int scored = 0, lifted = 0;
   double unloading = 0, min_load_n = 1e300, q_over_p = 0;
 };
+// A section where the frf engine's linear wheel load reached 0: outside_model since session 8.
+bool LinearLift(const SectionResponse& r) {
+  return r.status == SectionStatus::kOutsideModel && r.reason.rfind("frf engine: the linear wheel load", 0) == 0;
+}
+
 WheelSummary Summarise(const ResponseAnalysis& a) {
   WheelSummary s;
   for (const auto& r : a.sections) {
+    if (LinearLift(r)) {  // a lift, no longer scored: counted as one, its numbers left out
+      ++s.lifted;
+      continue;
+    }
     if (r.status != SectionStatus::kScored) continue;
     ++s.scored;
     s.lifted += r.wheel_lift_s > 0;
@@ -71,7 +80,8 @@ TEST(WheelBand, DefaultBandsOfAMeasuredRunAreTheResponseBandAndFrom3m) {
 
 TEST(WheelBand, MeasurementNoiseNoLongerLiftsWheelsAndTheCarbodyIsUnchanged) {
   // line_a_up_20261218.csv: the track of line_a_up.csv with 0.1 mm rms of fresh measurement
-  // noise on every geometry channel, 350 km/h.
+  // noise on every geometry channel, 350 km/h. (A linear lift reads outside_model since session
+  // 8; Summarise counts such a section as lifted.)
   const TrackRecord r = io::ReadRecordFile(Sample("line_a_up_20261218.csv"), io::CanonicalProfile());
   const auto def = ScoreResponse(r, Options(Engine::kFrf));
   // The old default, all outputs in 1.5-200 m: the noise "lifted" a wheel in every scored
@@ -91,17 +101,24 @@ TEST(WheelBand, MeasurementNoiseNoLongerLiftsWheelsAndTheCarbodyIsUnchanged) {
   EXPECT_LT(d.q_over_p, 0.2);
   // The carbody outputs are exactly those of the response band: the same input, the same
   // engine run (seen equal to the last bit).
+  // (Compared where both are scored: a section the old band lifts is outside_model there.)
   ASSERT_EQ(def.sections.size(), old.sections.size());
+  std::size_t def_findings_where_old_scored = 0;
   for (std::size_t k = 0; k < def.sections.size(); ++k) {
     const auto &x = def.sections[k], &y = old.sections[k];
+    if (LinearLift(y)) {
+      EXPECT_EQ(x.status, SectionStatus::kScored) << x.section_start_m;
+      continue;
+    }
     ASSERT_EQ(x.status, y.status) << x.section_start_m;
+    for (const auto& f : def.findings) def_findings_where_old_scored += f.section_start_m == x.section_start_m;
     for (int p = 0; p < 3; ++p) {
       EXPECT_NEAR(x.max_acc_z_ms2[p], y.max_acc_z_ms2[p], 1e-9) << x.section_start_m;
       EXPECT_NEAR(x.max_acc_y_ms2[p], y.max_acc_y_ms2[p], 1e-9) << x.section_start_m;
     }
     EXPECT_EQ(x.severity, y.severity) << x.section_start_m;
   }
-  EXPECT_EQ(def.findings.size(), old.findings.size());
+  EXPECT_EQ(def_findings_where_old_scored, old.findings.size());
 
   // The time engine (nonlinear, loss of contact) likewise: it had a wheel off the rigid rail for
   // most of the window (seen 106 s of 109 s through the 1.5 m band edge).

@@ -14,7 +14,8 @@ namespace trackwave::response {
 /// "no_data"        no model input in the section (gap, short segment or outside the run)
 /// "no_speed"       no speed for the section
 /// "outside_model"  the time engine's run left the model's range of validity (a wheelset beyond
-///                  the flange clearance or a non-finite state; vtsdm::RunStatus)
+///                  the flange clearance or a non-finite state; vtsdm::RunStatus), or the frf
+///                  engine's linear wheel load reached 0 (unloading >= 1: the wheel would lift)
 /// "not_converged"  time-engine steps did not converge
 enum class SectionStatus { kScored, kLeadIn, kLeadOut, kNoData, kNoSpeed, kOutsideModel, kNotConverged };
 inline constexpr SectionStatus kSectionStatuses[] = {SectionStatus::kScored,       SectionStatus::kLeadIn,
