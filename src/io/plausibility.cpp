@@ -41,6 +41,51 @@ double MedianStep(const std::vector<double>& x, std::size_t& at) {
   return *mid;
 }
 
+// Count, sum and sum of squares of the finite values, shifted by the first finite one (so that
+// the variance does not cancel for a channel far from zero, e.g. a cross level on cant). One
+// pass, branch-free over NaN, with four independent accumulators so that the adds do not wait on
+// each other: this runs on every geometry channel of every file (7 x 400k values in 3 ms).
+struct Moments {
+  double count = 0, sum = 0, sum2 = 0;
+  double StandardDeviation() const {
+    return count > 1 ? std::sqrt(std::max(0.0, (sum2 - sum * sum / count) / (count - 1))) : 0.0;
+  }
+};
+
+Moments FiniteMoments(const std::vector<double>& v) {
+  const double* x = v.data();
+  const std::size_t size = v.size();
+  std::size_t i = 0;
+  while (i < size && !std::isfinite(x[i])) ++i;
+  if (i == size) return {};
+  const double shift = x[i];
+  double n[4] = {0, 0, 0, 0}, s1[4] = {0, 0, 0, 0}, s2[4] = {0, 0, 0, 0};
+  auto add = [&](int k, double value) {
+    const double d = value - shift;
+    const bool ok = d - d == 0;  // finite
+    const double y = ok ? d : 0.0;
+    n[k] += ok ? 1.0 : 0.0;
+    s1[k] += y;
+    s2[k] += y * y;
+  };
+  for (; i + 4 <= size; i += 4)
+    for (int k = 0; k < 4; ++k) add(k, x[i + static_cast<std::size_t>(k)]);
+  for (int k = 0; i < size; ++i, ++k) add(k, x[i]);
+  return {n[0] + n[1] + n[2] + n[3], s1[0] + s1[1] + s1[2] + s1[3], s2[0] + s2[1] + s2[2] + s2[3]};
+}
+
+std::size_t FirstFinite(const std::vector<double>& v) {
+  std::size_t i = 0;
+  while (i < v.size() && !std::isfinite(v[i])) ++i;
+  return i;
+}
+
+std::size_t LastFinite(const std::vector<double>& v) {
+  std::size_t i = v.size();
+  while (i > 0 && !std::isfinite(v[i - 1])) --i;
+  return i == 0 ? 0 : i - 1;
+}
+
 }  // namespace
 
 Plausibility CheckPlausibility(const RawTable& t) {
@@ -73,40 +118,40 @@ Plausibility CheckPlausibility(const RawTable& t) {
     // Gauge deviation. A wheelset drops between the rails some 30-40 mm wide of nominal and
     // flanges bind some 10-20 mm tight of it; a deviation beyond 100 mm is no track. Values near
     // 1435 mm (1524 mm in Finland, 1520 mm in Russia) are an absolute gauge in this channel.
+    const double* x = v.data();
+    const std::size_t size = v.size();
     if (c == Channel::kGauge) {
-      for (std::size_t i = 0; i < v.size(); ++i)
-        if (std::abs(v[i]) > kMaxGaugeDeviationM)
-          throw InputError(fmt::format(
-              "{}: line {}: gauge {:g} mm: expected a gauge deviation from nominal, |deviation| <= {:g} mm (a "
-              "wheelset drops between the rails at some +35 mm){}",
-              t.origin, t.LineOf(i), v[i] * 1e3, kMaxGaugeDeviationM * 1e3,
-              std::abs(v[i]) > 1.0 ? ": this is an absolute gauge (nominal 1435 mm, 1524 mm in Finland); read the "
-                                     "gauge-deviation column instead"
-                                   : ""));
+      // One branch-free pass for the largest |value| (NaN compares false); the loop that finds
+      // the offending line runs only for a file that is refused.
+      double worst = 0;
+      for (std::size_t i = 0; i < size; ++i) worst = std::max(worst, std::abs(x[i]));
+      if (worst > kMaxGaugeDeviationM) {
+        std::size_t i = 0;
+        while (!(std::abs(x[i]) > kMaxGaugeDeviationM)) ++i;
+        throw InputError(fmt::format(
+            "{}: line {}: gauge {:g} mm: expected a gauge deviation from nominal, |deviation| <= {:g} mm (a "
+            "wheelset drops between the rails at some +35 mm){}",
+            t.origin, t.LineOf(i), x[i] * 1e3, kMaxGaugeDeviationM * 1e3,
+            std::abs(x[i]) > 1.0 ? ": this is an absolute gauge (nominal 1435 mm, 1524 mm in Finland); read the "
+                                   "gauge-deviation column instead"
+                                 : ""));
+      }
     }
     // Flatness. Exports resolve 0.01 mm and measured track varies by tenths of mm at least
     // (new slab track, sensor noise alone some 0.05 mm): a standard deviation below 1e-3 mm over
     // hundreds of samples is values in metres read as mm (a 1 mm wave written 0.001) or a dead,
     // constant channel. Below 0.05 mm the data could still be real: warned.
-    std::size_t count = 0, first = v.size(), last = 0;
-    double mean = 0, m2 = 0;
-    for (std::size_t i = 0; i < v.size(); ++i) {
-      if (!std::isfinite(v[i])) continue;
-      ++count;
-      if (first == v.size()) first = i;
-      last = i;
-      const double d = v[i] - mean;
-      mean += d / static_cast<double>(count);
-      m2 += d * (v[i] - mean);
-    }
-    if (count < kStdCheckMinSamples) continue;
-    const double sd = std::sqrt(m2 / static_cast<double>(count - 1));
+    const Moments m = FiniteMoments(v);
+    if (m.count < static_cast<double>(kStdCheckMinSamples)) continue;
+    const auto count = static_cast<std::size_t>(m.count);
+    const double sd = m.StandardDeviation();
     if (sd < kMinChannelStdM)
       throw InputError(fmt::format(
           "{}: channel {}, lines {}-{}: standard deviation {:.2g} mm over {} samples: expected measured track "
           "(at least {:g} mm): values in metres rather than mm (give the column's unit as \"m\"), or a dead "
           "channel (leave it out of the profile)",
-          t.origin, info.name, t.LineOf(first), t.LineOf(last), sd * 1e3, count, kMinChannelStdM * 1e3));
+          t.origin, info.name, t.LineOf(FirstFinite(v)), t.LineOf(LastFinite(v)), sd * 1e3, count,
+          kMinChannelStdM * 1e3));
     if (sd < kSuspectChannelStdM)
       out.warnings.push_back(
           {"suspect_units", 0,
@@ -152,11 +197,21 @@ std::vector<Repair> MaskSpikes(RawTable& t, const std::vector<std::size_t>& rows
     };
     // Inside: a run [i, j) after sample p = i - 1 whose every sample lies beyond the limit from
     // both p and j, while p and j agree within it.
+    // The scan looks for steps above the allowance, which every limit exceeds (SpikeLimitM(0)):
+    // a plain pass over the values, the exact limit and the search only at such a step (NaN
+    // compares false and is passed over).
+    const double floor = SpikeLimitM(0);
     for (std::size_t i = 1; i + 1 < kept; ++i) {
+      if (rows.empty()) {
+        const double* d = v.data();
+        while (i + 1 < kept && !(std::abs(d[i] - d[i - 1]) > floor)) ++i;
+        if (i + 1 >= kept) break;
+      } else if (!(std::abs(x(i) - x(i - 1)) > floor)) {
+        continue;
+      }
       const double p = x(i - 1);
-      if (!std::isfinite(p) || !std::isfinite(x(i))) continue;
       const double limit = limit_at(i - 1, i);
-      if (std::abs(x(i) - p) <= limit) continue;
+      if (!(std::abs(x(i) - p) > limit)) continue;
       for (std::size_t j = i + 1; j <= std::min(i + kMaxSpike, kept - 1); ++j) {
         const double r = x(j);
         if (!std::isfinite(r) || std::abs(r - p) > limit) continue;
