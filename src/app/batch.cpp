@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
+#include <deque>
 #include <exception>
 #include <filesystem>
 #include <fstream>
@@ -146,15 +147,21 @@ std::optional<compare::ChainageCorrection> AlignToReference(store::Database& db,
 
 }  // namespace
 
-// Copies each committed file's pages from the write-ahead log into the database, on its own
-// connection and thread, while the writer goes on with the next file (the core would idle
-// otherwise: the writer is one thread). The last file's pages are left to the checkpoint SQLite
-// makes when the batch closes the database. A checkpoint that fails changes nothing: the pages
-// stay in the log, which stays valid, and the next checkpoint copies them.
-class Checkpointer {
+// Settles each committed file on a thread of its own while the writer goes on with the next
+// one. The writer commits with synchronous = NORMAL (written to the write-ahead log, not synced);
+// this thread then syncs the log, which makes the commit durable as FULL would have inside it,
+// moves the file into --done (a file leaves the inbox only once its transaction is on disk), and
+// copies the log into the database on a connection of its own (the checkpoint SQLite would
+// otherwise make inside a commit or when the batch closes the database). A checkpoint that fails
+// changes nothing: the pages stay in the log, which stays valid, and the closing checkpoint
+// copies them. A sync or a move that fails stops the batch (Check() and Finish() rethrow it on
+// the writer's thread); the files not moved stay in the inbox, and the next batch, finding
+// their runs stored, moves them.
+class Settler {
  public:
-  explicit Checkpointer(std::string path) : path_(std::move(path)), thread_([this] { Run(); }) {}
-  ~Checkpointer() {
+  Settler(std::string db_path, fs::path done)
+      : db_path_(std::move(db_path)), done_(std::move(done)), thread_([this] { Run(); }) {}
+  ~Settler() {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       stop_ = true;
@@ -162,44 +169,76 @@ class Checkpointer {
     wake_.notify_all();
     thread_.join();
   }
-  Checkpointer(const Checkpointer&) = delete;
-  Checkpointer& operator=(const Checkpointer&) = delete;
+  Settler(const Settler&) = delete;
+  Settler& operator=(const Settler&) = delete;
 
-  void Committed() {
+  /// `file`'s transaction has committed: sync, move and checkpoint it.
+  void Committed(std::string file) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      pending_ = true;
+      queue_.push_back(std::move(file));
     }
     wake_.notify_all();
+  }
+  /// Rethrows what made settling fail, if anything has.
+  void Check() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (error_) std::rethrow_exception(error_);
+  }
+  /// Waits until every committed file is settled; rethrows what made settling fail.
+  void Finish() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    idle_.wait(lock, [&] { return error_ || (queue_.empty() && !busy_); });
+    if (error_) std::rethrow_exception(error_);
   }
 
  private:
   void Run() {
     std::unique_ptr<store::Database> db;
+    bool checkpoints = true;
     for (;;) {
+      std::deque<std::string> files;
       {
         std::unique_lock<std::mutex> lock(mutex_);
-        wake_.wait(lock, [&] { return stop_ || pending_; });
-        if (stop_) return;
-        pending_ = false;
+        busy_ = false;
+        idle_.notify_all();
+        wake_.wait(lock, [&] { return stop_ || !queue_.empty(); });
+        if (stop_ || error_) return;
+        files.swap(queue_);
+        busy_ = true;
       }
       try {
+        store::Database::SyncWal(db_path_);  // one sync for every file committed so far
+        for (const auto& f : files) MoveInto(f, done_);
+        trace::Mark("files settled");
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        error_ = std::current_exception();
+        busy_ = false;
+        idle_.notify_all();
+        return;
+      }
+      if (!checkpoints) continue;
+      try {
         if (!db) {
-          db = std::make_unique<store::Database>(path_, store::OpenMode::kExisting);
+          db = std::make_unique<store::Database>(db_path_, store::OpenMode::kExisting);
           db->KeepWalFile();  // whichever connection closes last, the log file stays (see ProcessInbox)
         }
         db->CheckpointWal();
         trace::Mark("checkpointed");
       } catch (const std::exception&) {
-        return;  // the batch goes on; closing the database checkpoints what is left
+        checkpoints = false;  // the batch goes on; closing the database checkpoints what is left
       }
     }
   }
 
-  const std::string path_;
+  const std::string db_path_;
+  const fs::path done_;
   std::mutex mutex_;
-  std::condition_variable wake_;
-  bool pending_ = false, stop_ = false;
+  std::condition_variable wake_, idle_;
+  std::deque<std::string> queue_;
+  bool busy_ = true, stop_ = false;
+  std::exception_ptr error_;
   std::thread thread_;  // last: it starts once the members it uses exist
 };
 
@@ -578,8 +617,6 @@ BatchSummary ProcessInbox(store::Database& db, const BatchOptions& options, Inbo
     fs::create_directories(dir, ec);
     if (ec) throw StorageError(fmt::format("{}: cannot create: {}", dir, ec.message()));
   }
-  // A commit must be on disk before its file is moved out of the inbox.
-  db.RequireDurableCommits();
   db.KeepWalFile();
   Pipeline& pipeline = *prefetch.pipeline_;
   const auto& files = pipeline.files();
@@ -588,21 +625,25 @@ BatchSummary ProcessInbox(store::Database& db, const BatchOptions& options, Inbo
   for (const auto& [line, track] : db.StoredLinesAndTracks()) tracks_with_runs.insert(TrackKey(line, track));
   pipeline.Begin(options, std::unordered_set<std::string>(hashes.begin(), hashes.end()), std::move(tracks_with_runs),
                  db.path());
-  std::optional<Checkpointer> checkpointer;
+  // A commit must be on disk before its file is moved out of the inbox: synced by the settler
+  // for several files, else by the commit itself.
+  std::optional<Settler> settler;
   if (files.size() > 1) {
     db.DisableAutoCheckpoint();
-    checkpointer.emplace(db.path());
+    settler.emplace(db.path(), options.done);
+  } else {
+    db.RequireDurableCommits();
   }
 
   BatchSummary summary;
   for (std::size_t k = 0; k < files.size(); ++k) {
+    if (settler) settler->Check();
     Computed c = pipeline.TakePrepared(k);
     trace::Mark("read file taken");
     if (c.fatal) std::rethrow_exception(c.fatal);
     BatchFile out;
     out.file = c.path;
     bool taken = false;  // every slot is taken, whatever happens: the workers wait for it
-    bool committed = false;
     if (c.error.empty()) {
       try {
         store::WriteTransaction tx(db);
@@ -676,7 +717,6 @@ BatchSummary ProcessInbox(store::Database& db, const BatchOptions& options, Inbo
         trace::Mark("results stored");
         tx.Commit();
         trace::Mark("committed");
-        committed = true;
       } catch (const std::exception& e) {
         if (!IsFileError(e)) throw;  // the database failed: the file stays in the inbox
         if (!taken) pipeline.Take(k);
@@ -705,15 +745,14 @@ BatchSummary ProcessInbox(store::Database& db, const BatchOptions& options, Inbo
           out.notes.push_back(fmt::format("no report: {}", e.what()));
         }
       }
-      MoveInto(c.path, options.done);
+      if (settler) settler->Committed(c.path);
+      else MoveInto(c.path, options.done);
     }
-    trace::Mark("file moved");
-    // After the move: a rename waits for the file system's journal, which the checkpoint's
-    // sync holds.
-    if (committed && checkpointer) checkpointer->Committed();
+    trace::Mark("file handed on");
     if (progress) progress(k, files.size(), out);
     summary.files.push_back(out);
   }
+  if (settler) settler->Finish();
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return summary;
 }

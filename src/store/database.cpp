@@ -7,6 +7,8 @@
 #include <SQLiteCpp/SQLiteCpp.h>
 #include <fmt/format.h>
 #include <sqlite3.h>
+#include <fcntl.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -148,6 +150,16 @@ void Database::KeepWalFile() {
   int keep = 1;
   if (sqlite3_file_control(db_->getHandle(), "main", SQLITE_FCNTL_PERSIST_WAL, &keep) != SQLITE_OK)
     throw StorageError(fmt::format("{}: cannot keep the write-ahead log file", path_));
+}
+
+void Database::SyncWal(const std::string& path) {
+  const std::string wal = path + "-wal";
+  const int fd = ::open(wal.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw StorageError(fmt::format("{}: cannot open to sync it: {}", wal, std::strerror(errno)));
+  const int rc = ::fsync(fd);
+  const int saved = errno;
+  ::close(fd);
+  if (rc != 0) throw StorageError(fmt::format("{}: cannot sync it to disk: {}", wal, std::strerror(saved)));
 }
 
 bool Database::CheckpointWal() {

@@ -182,6 +182,12 @@ class Database {
   /// 10-15 ms at its end on an ext4 file system (its blocks are freed, and discarded with
   /// -o discard). The database file is complete without it once no connection is open.
   void KeepWalFile();
+  /// Syncs the write-ahead log of the database at `path` (the -wal beside it) to disk, on a file
+  /// descriptor of its own: with synchronous = NORMAL a commit is written to the log but not
+  /// synced, and this makes every commit returned before the call durable, as FULL would have
+  /// inside the commit. Uses no connection: safe on any thread. Throws StorageError when it
+  /// cannot.
+  static void SyncWal(const std::string& path);
   /// Copies what the write-ahead log holds into the database as far as readers allow (SQLite's
   /// PASSIVE checkpoint: never waits, never blocks a writer). False if it could not start.
   bool CheckpointWal();
