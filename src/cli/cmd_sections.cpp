@@ -2,7 +2,9 @@
 // trackwave sections: the stored per-section results of a run (statistics and response).
 #include <fmt/format.h>
 
+#include <array>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 
@@ -64,9 +66,12 @@ int RunSections(const std::vector<std::string>& args, Context& ctx) {
 
   // The wheel-rail outputs' band, stored with the analysis since it has one (null before).
   nlohmann::json wheel_band;
+  std::optional<double> settle_m;  // recorded since session 8
   if (response) {
     const auto config = nlohmann::json::parse(response->config_json, nullptr, /*allow_exceptions=*/false);
     if (config.is_object() && config.contains("wheel_band_m")) wheel_band = config["wheel_band_m"];
+    if (config.is_object() && config.contains("settle_m") && config["settle_m"].is_number())
+      settle_m = config["settle_m"].get<double>();
   }
   auto response_json = [&](const response::SectionResponse& s) {
     const bool ok = s.status == response::SectionStatus::kScored;
@@ -125,8 +130,27 @@ int RunSections(const std::vector<std::string>& args, Context& ctx) {
     ctx.out << nlohmann::json{{"run_id", run_id}, {"sections", arr}}.dump(2) << "\n";
     return 0;
   }
-  // Table and CSV: one line per section, the worst statistic and the response.
+  // Table and CSV: one line per section, the band statistics and the response.
   const bool csv = format == "csv";
+  // D1-D3 std of each section: longitudinal level (d1_std_mm ..., the larger of the two rails,
+  // as `trend`'s metrics) and alignment (al_d1_std_mm ...). NaN where the band is not available
+  // (not resolved by the run, docs/analysis.md) or the channel not recorded: n/a, CSV empty.
+  static const char* const kStatColumns[] = {"d1_std_mm", "d2_std_mm", "d3_std_mm",
+                                             "al_d1_std_mm", "al_d2_std_mm", "al_d3_std_mm"};
+  auto band_stds = [](const Row& r) {
+    std::array<double, 6> v;
+    v.fill(std::numeric_limits<double>::quiet_NaN());
+    for (const auto* s : r.stats) {
+      const int b = s->band == "D1" ? 0 : s->band == "D2" ? 1 : s->band == "D3" ? 2 : -1;
+      if (b < 0 || !std::isfinite(s->std_m)) continue;
+      const bool level = s->channel == Channel::kLlLeft || s->channel == Channel::kLlRight;
+      const bool alignment = s->channel == Channel::kAlLeft || s->channel == Channel::kAlRight;
+      if (!level && !alignment) continue;
+      double& x = v[static_cast<std::size_t>(b + (alignment ? 3 : 0))];
+      x = std::isnan(x) ? units::MToMm(s->std_m) : std::max(x, units::MToMm(s->std_m));
+    }
+    return v;
+  };
   bool has_measured = false, has_lift = false;
   if (response)
     for (const auto& s : response->sections) {
@@ -135,19 +159,26 @@ int RunSections(const std::vector<std::string>& args, Context& ctx) {
     }
   if (csv)
     ctx.out << "section_start_m,section_end_m,speed_kmh,valid_fraction,response_status,max_acc_z_ms2,max_acc_z_chainage_m,"
-               "max_acc_y_ms2,sperling_wz_z,sperling_wz_y,max_unloading_ratio,measured_max_acc_z_ms2,severity,measured_corr_z\n";
+               "max_acc_y_ms2,sperling_wz_z,sperling_wz_y,max_unloading_ratio,measured_max_acc_z_ms2,severity,measured_corr_z,"
+               "d1_std_mm,d2_std_mm,d3_std_mm,al_d1_std_mm,al_d2_std_mm,al_d3_std_mm\n";
   else {
     if (response)
-      ctx.out << fmt::format("run {}: response of {} ({} engine, {} track, band {:g}-{:g} m{}, travel {}, lead-in {:g} m)\n",
+      ctx.out << fmt::format("run {}: response of {} ({} engine, {} track, band {:g}-{:g} m{}, travel {}, lead-in {:g} m{})\n",
                              run_id, response->vehicle, response->engine, response->track, response->band_min_m,
                              response->band_max_m,
                              wheel_band.is_array() && wheel_band.size() == 2
                                  ? fmt::format(", wheel-rail outputs {:g}-{:g} m", wheel_band[0].get<double>(),
                                                wheel_band[1].get<double>())
                                  : std::string(),
-                             response->travel_direction, response->lead_in_m);
+                             response->travel_direction, response->lead_in_m,
+                             // The taper is not all: the carbody's settling after it is not scored
+                             // either (docs/analysis.md "Lead-in and settling").
+                             settle_m ? fmt::format(" taper + {:.0f} m settling: the first {:.0f} m of each segment "
+                                                    "not scored", *settle_m, response->lead_in_m + *settle_m)
+                                      : std::string());
     ctx.out << fmt::format("{:>10} {:>10} {:>6} {:>5} {:>13} {:>7} {:>11} {:>7} {:>6} {:>6} {:>6} {:>8}", "from_m", "to_m",
                            "km/h", "valid", "status", "az_m/s2", "at_m", "ay_m/s2", "Wz_z", "Wz_y", "unload", "severity");
+    for (const char* c : kStatColumns) ctx.out << fmt::format(" {:>12}", c);
     // The run's measured carbody acceleration beside the predicted one (the paper's 3.3 check).
     if (has_measured) ctx.out << fmt::format(" {:>9} {:>6}", "meas_az", "corr");
     // Wheel lift (docs/model.md "Wheel lift"): time with a wheel out of contact in the window.
@@ -160,13 +191,15 @@ int RunSections(const std::vector<std::string>& args, Context& ctx) {
     auto x = [&](double v, const char* f = "{:.3f}") { return ok ? Cell(v, f) : std::string(); };
     const std::string measured = ok && s->measured_max_acc_z_ms2 ? Cell(*s->measured_max_acc_z_ms2) : "";
     const std::string corr = ok && s->measured_corr_z ? Cell(*s->measured_corr_z) : "";
+    const auto stds = band_stds(r);
     if (csv)
-      ctx.out << fmt::format("{},{},{},{:.3f},{},{},{},{},{},{},{},{},{},{}\n", r.start, r.end,
+      ctx.out << fmt::format("{},{},{},{:.3f},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.start, r.end,
                              Cell(units::MsToKmh(r.speed_ms), "{:.0f}"), r.valid, s ? ToString(s->status) : "",
                              x(s ? s->max_acc_z_ms2[0] : 0), x(s ? s->max_acc_z_chainage_m[0] : 0, "{:.2f}"),
                              x(s ? s->max_acc_y_ms2[0] : 0), x(s ? s->sperling_wz_z : 0, "{:.2f}"),
                              x(s ? s->sperling_wz_y : 0, "{:.2f}"), x(s ? s->max_unloading_ratio : 0), measured,
-                             s ? scoring::SeverityName(s->severity) : "", corr);
+                             s ? scoring::SeverityName(s->severity) : "", corr, Cell(stds[0]), Cell(stds[1]),
+                             Cell(stds[2]), Cell(stds[3]), Cell(stds[4]), Cell(stds[5]));
     else
       ctx.out << fmt::format("{:>10.0f} {:>10.0f} {:>6} {:>5.2f} {:>13} {:>7} {:>11} {:>7} {:>6} {:>6} {:>6} {:>8}", r.start,
                              r.end, Cell(units::MsToKmh(r.speed_ms), "{:.0f}"), r.valid, s ? ToString(s->status) : "-",
@@ -175,6 +208,7 @@ int RunSections(const std::vector<std::string>& args, Context& ctx) {
                              x(s ? s->sperling_wz_y : 0, "{:.2f}"), x(s ? s->max_unloading_ratio : 0),
                              ok ? scoring::SeverityName(s->severity) : "");
     if (csv) continue;
+    for (double v : stds) ctx.out << fmt::format(" {:>12}", std::isfinite(v) ? Cell(v) : "n/a");
     if (has_measured) ctx.out << fmt::format(" {:>9} {:>6}", measured, corr);
     if (has_lift) ctx.out << fmt::format(" {:>7}", ok && s->wheel_lift_s > 0 ? Cell(1e3 * s->wheel_lift_s, "{:.1f}") : "");
     ctx.out << "\n";

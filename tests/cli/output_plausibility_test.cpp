@@ -4,9 +4,13 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "run_cli.hpp"
 
@@ -81,6 +85,97 @@ TEST_F(OutputPlausibility, BatchWithAVehicleUsesTheNewestStoredTableAsAnalyzeDoe
   EXPECT_GT(Stored(2, "long_wave"), 0);  // before: only response findings
   EXPECT_GT(Stored(2, "response"), 0);
   EXPECT_EQ(Run("batch --db " + Db() + dirs + " --no-thresholds").status, 2);  // needs --vehicle
+}
+
+// The first 2 km of sample_data/line_a_up.csv as a system resolving 70-150 m only would declare
+// it (as the RAITA profile does): D1 and D2 are not available.
+std::string D3OnlyFile(const fs::path& dir) {
+  std::ifstream in(fs::path(TRACKWAVE_SOURCE_DIR) / "sample_data/line_a_up.csv");
+  const auto path = (dir / "d3only.csv").string();
+  std::ofstream out(path);
+  std::string line;
+  int rows = 0;
+  while (std::getline(in, line) && rows < 8000) {
+    if (line.rfind("# wavelength_min_m:", 0) == 0) line = "# wavelength_min_m: 70";
+    if (line.rfind("# wavelength_max_m:", 0) == 0) line = "# wavelength_max_m: 150";
+    rows += !line.empty() && std::isdigit(static_cast<unsigned char>(line[0]));
+    out << line << "\n";
+  }
+  return path;
+}
+
+std::vector<std::string> Split(const std::string& line) {
+  std::vector<std::string> f;
+  std::stringstream ss(line);
+  std::string x;
+  while (std::getline(ss, x, ',')) f.push_back(x);
+  if (!line.empty() && line.back() == ',') f.emplace_back();
+  return f;
+}
+
+TEST_F(OutputPlausibility, SectionsTableAndCsvCarryTheBandStatisticsAndNaForBandsNotResolved) {
+  ASSERT_EQ(Run("ingest " + D3OnlyFile(dir_) + " -q --db " + Db()).status, 0);
+  auto r = Run("analyze --db " + Db() + " --run 1 --line-speed-kmh 350 --thresholds sample_data/thresholds_paper_table3.csv");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("D1 (3-25 m) not available: the run resolves 70-150 m"), std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(Run("sections --db " + Db() + " --run 1 --format json").out);
+  const auto csv = Run("sections --db " + Db() + " --run 1 --format csv");
+  ASSERT_EQ(csv.status, 0) << csv.err;
+  std::stringstream lines(csv.out);
+  std::string header, row;
+  std::getline(lines, header);
+  const auto names = Split(header);
+  auto column = [&](const std::string& name) {
+    for (std::size_t i = 0; i < names.size(); ++i)
+      if (names[i] == name) return i;
+    ADD_FAILURE() << name << " not in " << header;
+    return std::size_t{0};
+  };
+  const std::size_t d1 = column("d1_std_mm"), d2 = column("d2_std_mm"), d3 = column("d3_std_mm"),
+                    al_d3 = column("al_d3_std_mm");
+  std::size_t k = 0;
+  while (std::getline(lines, row)) {
+    const auto f = Split(row);
+    ASSERT_EQ(f.size(), names.size()) << row;
+    EXPECT_EQ(f[d1], "") << row;  // not resolved: empty, never a small number
+    EXPECT_EQ(f[d2], "") << row;
+    // D3: the larger of the two rails' std, as in the JSON statistics.
+    double ll = 0, al = 0;
+    for (const auto& s : j["sections"][k]["statistics"]) {
+      if (s["band"] != "D3") continue;
+      double& worst = s["channel"].get<std::string>().rfind("ll_", 0) == 0 ? ll : al;
+      worst = std::max(worst, s["std_mm"].get<double>());
+    }
+    EXPECT_NEAR(std::stod(f[d3]), ll, 5e-4) << row;
+    EXPECT_NEAR(std::stod(f[al_d3]), al, 5e-4) << row;
+    for (const auto& s : j["sections"][k]["statistics"])
+      if (s["band"] == "D1" || s["band"] == "D2") EXPECT_TRUE(s["std_mm"].is_null()) << s.dump();
+    ++k;
+  }
+  EXPECT_EQ(k, 10u);
+  const auto table = Run("sections --db " + Db() + " --run 1");
+  ASSERT_EQ(table.status, 0) << table.err;
+  EXPECT_NE(table.out.find("d1_std_mm"), std::string::npos) << table.out;
+  EXPECT_NE(table.out.find("n/a"), std::string::npos) << table.out;
+}
+
+TEST_F(OutputPlausibility, SectionsStatesTheRealUnscoredLengthAtTheSegmentStart) {
+  // 200 m of taper (the band's longest wavelength) plus the carbody's settling: 2.3 time
+  // constants of the CRH380's bounce (0.92 Hz, damping 0.038) at 350 km/h, 1009 m.
+  ASSERT_EQ(Run("ingest sample_data/line_a_up.csv -q --db " + Db()).status, 0);
+  ASSERT_EQ(Run("analyze --db " + Db() + " --run 1 --line-speed-kmh 350" + kVehicle).status, 0);
+  auto r = Run("sections --db " + Db() + " --run 1");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("lead-in 200 m taper + 1009 m settling: the first 1209 m of each segment not scored"),
+            std::string::npos) << r.out.substr(0, 400);
+  // And that is where the scoring starts: no scored window begins before 100 000 + 1209 m.
+  const auto j = nlohmann::json::parse(Run("sections --db " + Db() + " --run 1 --format json").out);
+  double first = 1e300;
+  for (const auto& s : j["sections"])
+    if (!s["response"].is_null() && s["response"]["status"] == "scored")
+      first = std::min(first, s["response"]["window_m"][0].get<double>());
+  EXPECT_GE(first, 100000.0 + 1209.0 - 0.25);
+  EXPECT_LT(first, 100000.0 + 1209.0 + 200.0);
 }
 
 }  // namespace
