@@ -44,7 +44,7 @@ double MedianStep(const std::vector<double>& x, std::size_t& at) {
 // Count, sum and sum of squares of the finite values, shifted by the first finite one (so that
 // the variance does not cancel for a channel far from zero, e.g. a cross level on cant). One
 // pass, branch-free over NaN, with four independent accumulators so that the adds do not wait on
-// each other: this runs on every geometry channel of every file (7 x 400k values in 3 ms).
+// each other (eight measured slower): this runs on every geometry channel of every file.
 struct Moments {
   double count = 0, sum = 0, sum2 = 0;
   double StandardDeviation() const {
@@ -59,7 +59,8 @@ Moments FiniteMoments(const std::vector<double>& v) {
   while (i < size && !std::isfinite(x[i])) ++i;
   if (i == size) return {};
   const double shift = x[i];
-  double n[4] = {0, 0, 0, 0}, s1[4] = {0, 0, 0, 0}, s2[4] = {0, 0, 0, 0};
+  constexpr int kLanes = 4;
+  double n[kLanes] = {}, s1[kLanes] = {}, s2[kLanes] = {};
   auto add = [&](int k, double value) {
     const double d = value - shift;
     const bool ok = d - d == 0;  // finite
@@ -68,10 +69,16 @@ Moments FiniteMoments(const std::vector<double>& v) {
     s1[k] += y;
     s2[k] += y * y;
   };
-  for (; i + 4 <= size; i += 4)
-    for (int k = 0; k < 4; ++k) add(k, x[i + static_cast<std::size_t>(k)]);
+  for (; i + kLanes <= size; i += kLanes)
+    for (int k = 0; k < kLanes; ++k) add(k, x[i + static_cast<std::size_t>(k)]);
   for (int k = 0; i < size; ++i, ++k) add(k, x[i]);
-  return {n[0] + n[1] + n[2] + n[3], s1[0] + s1[1] + s1[2] + s1[3], s2[0] + s2[1] + s2[2] + s2[3]};
+  Moments m;
+  for (int k = 0; k < kLanes; ++k) {
+    m.count += n[k];
+    m.sum += s1[k];
+    m.sum2 += s2[k];
+  }
+  return m;
 }
 
 std::size_t FirstFinite(const std::vector<double>& v) {
@@ -203,7 +210,14 @@ std::vector<Repair> MaskSpikes(RawTable& t, const std::vector<std::size_t>& rows
     const double floor = SpikeLimitM(0);
     for (std::size_t i = 1; i + 1 < kept; ++i) {
       if (rows.empty()) {
+        // Blocks of 16 steps tested at once (an OR of comparisons vectorises), then one by one.
         const double* d = v.data();
+        while (i + 17 < kept) {
+          int any = 0;
+          for (std::size_t k = 0; k < 16; ++k) any |= std::abs(d[i + k] - d[i + k - 1]) > floor;
+          if (any) break;
+          i += 16;
+        }
         while (i + 1 < kept && !(std::abs(d[i] - d[i - 1]) > floor)) ++i;
         if (i + 1 >= kept) break;
       } else if (!(std::abs(x(i) - x(i - 1)) > floor)) {
