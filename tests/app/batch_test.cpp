@@ -138,6 +138,37 @@ TEST_F(Batch, AFileWhoseAnalysisFailsIsQuarantinedAndTheOthersStoredWithAnyJobCo
   }
 }
 
+// With several files a settler thread syncs the log and moves the committed files: a move that
+// fails stops the batch with the error on the caller's thread, the file (stored) stays in the
+// inbox, and the next batch finds it stored and moves it: each file stored once.
+TEST_F(Batch, AMoveThatFailsStopsTheBatchAndTheNextOneMovesWhatIsStored) {
+  Track("a_run.csv", 1.0, 10000);
+  Track("b_run.csv", 2.0, 20000);
+  Track("c_run.csv", 3.0, 30000);
+  fs::create_directories(dir_ / "done" / "b_run.csv" / "x");  // a directory where b_run.csv goes
+  {
+    store::Database db(Db());
+    Plan(db);
+    options_.jobs = 2;
+    try {
+      ProcessInbox(db, options_);
+      FAIL() << "expected the move of b_run.csv to fail";
+    } catch (const StorageError& e) {
+      EXPECT_NE(std::string(e.what()).find("b_run.csv: cannot move into"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_TRUE(fs::exists(dir_ / "done" / "a_run.csv"));
+  EXPECT_TRUE(fs::exists(dir_ / "inbox" / "b_run.csv"));
+  fs::remove_all(dir_ / "done" / "b_run.csv");
+  store::Database db(Db());
+  Plan(db);
+  const auto s = ProcessInbox(db, options_);
+  EXPECT_EQ(s.Count(BatchStatus::kQuarantined), 0);
+  EXPECT_EQ(db.ListRuns().size(), 3u);  // b_run (and c_run if it was committed) not stored twice
+  for (const char* f : {"a_run.csv", "b_run.csv", "c_run.csv"}) EXPECT_TRUE(fs::exists(dir_ / "done" / f)) << f;
+  EXPECT_TRUE(fs::is_empty(dir_ / "inbox"));
+}
+
 TEST_F(Batch, ARerunAddsNothingAndTheJobCountChangesNothing) {
   for (int k = 0; k < 5; ++k) Track("run" + std::to_string(k) + ".csv", 3.0 + k * 0.5, 10000 + 5000 * k);
   std::vector<std::vector<long long>> ids;
