@@ -225,7 +225,7 @@ long long Database::InsertRun(const RunProvenance& p, const TrackRecord& rec, co
       rep.reset();
     }
     SQLite::Statement seg(*db_, "INSERT INTO segments (run_id, seq, start_chainage_m, spacing_m, sample_count) VALUES (?,?,?,?,?)");
-    SQLite::Statement smp(*db_, "INSERT INTO segment_samples (segment_id, channel, unit, data, encoding, decimals, scale) VALUES (?,?,?,?,?,?,?)");
+    SQLite::Statement smp(*db_, "INSERT INTO segment_samples (segment_id, channel, unit, data, encoding, decimals, scale, packing) VALUES (?,?,?,?,?,?,?,?)");
     for (std::size_t k = 0; k < rec.segments.size(); ++k) {
       const auto& s = rec.segments[k];
       seg.bind(1, static_cast<int64_t>(run_id));
@@ -245,10 +245,7 @@ long long Database::InsertRun(const RunProvenance& p, const TrackRecord& rec, co
         // Compact where lossless (sample_codec.hpp). x86-64 and aarch64 are little-endian: the
         // numbers are stored as they lie in memory.
         const EncodedSamples& enc = encoded ? encoded->at(k).at(c) : (own = EncodeSamples(v));
-        const std::size_t count = enc.encoding == SampleEncoding::kI16   ? enc.i16.size()
-                                  : enc.encoding == SampleEncoding::kI32 ? enc.i32.size()
-                                                                         : v.size();
-        if (count != v.size()) throw std::logic_error("InsertRun: encoded samples do not match the record");
+        if (enc.count(v) != v.size()) throw std::logic_error("InsertRun: encoded samples do not match the record");
         smp.bindNoCopy(4, enc.data(v), static_cast<int>(enc.size_bytes(v)));
         smp.bind(5, ToString(enc.encoding));
         if (enc.encoding == SampleEncoding::kF64) {
@@ -258,6 +255,8 @@ long long Database::InsertRun(const RunProvenance& p, const TrackRecord& rec, co
           smp.bind(6, enc.decimals);
           smp.bind(7, enc.scale);
         }
+        if (enc.packing == SamplePacking::kPlain) smp.bind(8);
+        else smp.bind(8, ToString(enc.packing));
         smp.exec();
         smp.reset();
       }
@@ -346,7 +345,7 @@ TrackRecord Database::LoadRecordUnguarded(long long run_id) const {
       rec.repairs.push_back({q.getColumn(0).getString(), q.getColumn(1).getInt64(), q.getColumn(2).getString()});
   }
   SQLite::Statement segs(*db_, "SELECT id, start_chainage_m, spacing_m, sample_count FROM segments WHERE run_id = ? ORDER BY seq");
-  SQLite::Statement smp(*db_, "SELECT channel, rowid, length(data), encoding, decimals, scale FROM segment_samples WHERE segment_id = ?");
+  SQLite::Statement smp(*db_, "SELECT channel, rowid, length(data), encoding, decimals, scale, packing FROM segment_samples WHERE segment_id = ?");
   segs.bind(1, static_cast<int64_t>(run_id));
   while (segs.executeStep()) {
     Segment s;
@@ -369,8 +368,17 @@ TrackRecord Database::LoadRecordUnguarded(long long run_id) const {
       } catch (const std::invalid_argument& e) {
         throw corrupt(e.what());
       }
+      SamplePacking packing = SamplePacking::kPlain;
+      if (!smp.getColumn(6).isNull()) {
+        try {
+          packing = ParseSamplePacking(smp.getColumn(6).getString());
+        } catch (const std::invalid_argument& e) {
+          throw corrupt(e.what());
+        }
+        if (encoding == SampleEncoding::kF64) throw corrupt("f64 samples cannot be packed");
+      }
       const std::size_t width = BytesPerSample(encoding);
-      if (bytes != n * width)
+      if (packing == SamplePacking::kPlain && bytes != n * width)
         throw corrupt(fmt::format("{} bytes, expected {} ({} samples of {})", bytes, n * width, n,
                                   ToString(encoding)));
       if (bytes > static_cast<std::size_t>(std::numeric_limits<int>::max()))
@@ -389,7 +397,11 @@ TrackRecord Database::LoadRecordUnguarded(long long run_id) const {
           throw corrupt(fmt::format("{} without valid decimals and scale", ToString(encoding)));
         std::vector<char> raw(bytes);
         if (const int rc = blob.Read(raw.data(), static_cast<int>(bytes)); rc != SQLITE_OK) throw corrupt(sqlite3_errstr(rc));
-        DecodeSamples(encoding, decimals, scale, raw.data(), n, v.data());
+        try {
+          DecodeSamples(encoding, decimals, scale, raw.data(), n, v.data(), packing, bytes);
+        } catch (const std::invalid_argument& e) {
+          throw corrupt(e.what());
+        }
       }
       s.channels[*ch] = std::move(v);
     }

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <limits>
 #include <stdexcept>
+#include <type_traits>
 
 #include "trackwave/core/units.hpp"
 
@@ -87,6 +88,57 @@ __attribute__((noinline, optimize("O3"))) bool ToIntegers(const std::vector<doub
   return true;
 }
 
+constexpr std::uint8_t kEscape = 0x80;
+
+// SamplePacking::kDelta8 of the integers `n` (sample_codec.hpp). A block without masked samples,
+// the common case, takes its changes in a pass the compiler vectorises and is then written with
+// one predictable branch a sample; a block with one is written sample by sample.
+template <typename Int>
+__attribute__((noinline, optimize("O3"))) std::vector<std::uint8_t> PackDelta8(const std::vector<Int>& n) {
+  constexpr Int kMasked = std::numeric_limits<Int>::min();
+  constexpr std::size_t kBlock = 256;
+  // Wide enough for the change between any two int32 samples.
+  using Delta = std::conditional_t<sizeof(Int) < sizeof(std::int32_t), std::int32_t, std::int64_t>;
+  std::vector<std::uint8_t> out(n.size() + 5 * kBlock);
+  std::size_t at = 0;
+  Delta prev = 0;
+  auto escape = [&](std::int32_t w) {  // w: the sample, or kMaskedI32
+    out[at++] = kEscape;
+    std::memcpy(&out[at], &w, sizeof w);  // little-endian, as the plain blobs (database.cpp)
+    at += sizeof w;
+  };
+  for (std::size_t b = 0; b < n.size(); b += kBlock) {
+    const std::size_t m = std::min(kBlock, n.size() - b);
+    if (out.size() - at < 5 * kBlock) out.resize(out.size() + out.size() / 2 + 5 * kBlock);
+    const Int* y = n.data() + b;
+    int masked = 0;
+    for (std::size_t i = 0; i < m; ++i) masked |= y[i] == kMasked;
+    if (!masked) {
+      Delta d[kBlock];
+      d[0] = static_cast<Delta>(y[0]) - prev;
+      for (std::size_t i = 1; i < m; ++i) d[i] = static_cast<Delta>(y[i]) - static_cast<Delta>(y[i - 1]);
+      for (std::size_t i = 0; i < m; ++i) {
+        if (d[i] >= -127 && d[i] <= 127) out[at++] = static_cast<std::uint8_t>(d[i]);
+        else escape(y[i]);
+      }
+      prev = y[m - 1];
+      continue;
+    }
+    for (std::size_t i = 0; i < m; ++i) {
+      if (y[i] == kMasked) {
+        escape(kMaskedI32);
+        continue;  // a masked sample changes no later delta
+      }
+      const Delta change = static_cast<Delta>(y[i]) - prev;
+      if (change >= -127 && change <= 127) out[at++] = static_cast<std::uint8_t>(change);
+      else escape(y[i]);
+      prev = y[i];
+    }
+  }
+  out.resize(at);
+  return out;
+}
+
 }  // namespace
 
 const char* ToString(SampleEncoding e) {
@@ -105,43 +157,72 @@ SampleEncoding ParseSampleEncoding(const std::string& name) {
   throw std::invalid_argument("sample encoding \"" + name + "\": expected f64, i16 or i32");
 }
 
+const char* ToString(SamplePacking p) { return p == SamplePacking::kDelta8 ? "delta8" : "plain"; }
+
+SamplePacking ParseSamplePacking(const std::string& name) {
+  if (name == "delta8") return SamplePacking::kDelta8;
+  throw std::invalid_argument("sample packing \"" + name + "\": expected delta8 (or none)");
+}
+
 std::size_t BytesPerSample(SampleEncoding e) {
   return e == SampleEncoding::kI16 ? 2 : e == SampleEncoding::kI32 ? 4 : 8;
 }
 
 const void* EncodedSamples::data(const std::vector<double>& values) const {
+  if (packing == SamplePacking::kDelta8) return packed.data();
   if (encoding == SampleEncoding::kI16) return i16.data();
   if (encoding == SampleEncoding::kI32) return i32.data();
   return values.data();
 }
 
 std::size_t EncodedSamples::size_bytes(const std::vector<double>& values) const {
-  return values.size() * BytesPerSample(encoding);
+  return packing == SamplePacking::kDelta8 ? packed.size() : values.size() * BytesPerSample(encoding);
+}
+
+std::size_t EncodedSamples::count(const std::vector<double>& values) const {
+  if (encoding == SampleEncoding::kF64) return values.size();
+  if (packing == SamplePacking::kDelta8) return packed_count;
+  return encoding == SampleEncoding::kI16 ? i16.size() : i32.size();
 }
 
 EncodedSamples EncodeSamples(const std::vector<double>& values) {
   EncodedSamples e;
+  // The integers go to a buffer of this thread's, reused from channel to channel (its pages are
+  // faulted in once), and are copied out only when they are stored unpacked.
+  thread_local std::vector<std::int16_t> i16;
+  thread_local std::vector<std::int32_t> i32;
   for (double scale : kScales) {
     for (int d = 0; d <= kMaxDecimals; ++d) {
       if (!Probe(values, d, scale)) continue;  // most candidates fail at the first samples
       std::int32_t lo = 0, hi = 0;
-      e.i16.resize(values.size());
-      if (!ToIntegers(values, d, scale, e.i16.data(), lo, hi)) continue;
+      i16.resize(values.size());
+      if (!ToIntegers(values, d, scale, i16.data(), lo, hi)) continue;
       e.decimals = d;
       e.scale = scale;
       // The minimum is the masked marker: an integer equal to it is stored as int32.
-      if (lo > kMaskedI16 && hi <= std::numeric_limits<std::int16_t>::max()) {
+      const bool narrow = lo > kMaskedI16 && hi <= std::numeric_limits<std::int16_t>::max();
+      if (narrow) {
         e.encoding = SampleEncoding::kI16;
+        e.packed = PackDelta8(i16);
       } else {
-        e.i16 = {};
-        e.i32.resize(values.size());
-        ToIntegers(values, d, scale, e.i32.data(), lo, hi);  // exact: the pass above checked it
+        i32.resize(values.size());
+        ToIntegers(values, d, scale, i32.data(), lo, hi);  // exact: the pass above checked it
         e.encoding = SampleEncoding::kI32;
+        e.packed = PackDelta8(i32);
+      }
+      // Packed where that is smaller (a channel that changes by more than 127 steps from one
+      // sample to the next takes 5 bytes a sample packed).
+      if (e.packed.size() < values.size() * BytesPerSample(e.encoding)) {
+        e.packing = SamplePacking::kDelta8;
+        e.packed_count = values.size();
+      } else {
+        e.packed = {};
+        if (narrow) e.i16 = i16;
+        else e.i32 = i32;
       }
       return e;
     }
   }
-  e.i16 = {};
   return e;  // float64
 }
 
@@ -155,13 +236,41 @@ EncodedRecord EncodeRecord(const TrackRecord& record) {
 }
 
 void DecodeSamples(SampleEncoding encoding, int decimals, double scale, const void* blob, std::size_t count,
-                   double* out) {
+                   double* out, SamplePacking packing, std::size_t bytes) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   if (encoding == SampleEncoding::kF64) {
     std::memcpy(out, blob, count * sizeof(double));
     return;
   }
   if (decimals < 0 || decimals > kMaxDecimals) throw std::invalid_argument("sample blob: decimals out of range");
+  if (packing == SamplePacking::kDelta8) {
+    const auto* p = static_cast<const std::uint8_t*>(blob);
+    const std::uint8_t* const end = p + bytes;
+    std::int64_t prev = 0;
+    for (std::size_t i = 0; i < count; ++i) {
+      if (p == end) throw std::invalid_argument("packed sample blob ends after " + std::to_string(i) + " of " +
+                                                std::to_string(count) + " samples");
+      const std::uint8_t b = *p++;
+      if (b != kEscape) {
+        prev += static_cast<std::int8_t>(b);
+        out[i] = Decode(prev, decimals, scale);
+        continue;
+      }
+      if (end - p < 4) throw std::invalid_argument("packed sample blob cut inside sample " + std::to_string(i));
+      std::int32_t v;
+      std::memcpy(&v, p, sizeof v);
+      p += sizeof v;
+      if (v == kMaskedI32) {
+        out[i] = nan;
+      } else {
+        prev = v;
+        out[i] = Decode(v, decimals, scale);
+      }
+    }
+    if (p != end) throw std::invalid_argument("packed sample blob has " + std::to_string(end - p) +
+                                              " bytes after its " + std::to_string(count) + " samples");
+    return;
+  }
   if (encoding == SampleEncoding::kI16) {
     const auto* n = static_cast<const std::int16_t*>(blob);
     for (std::size_t i = 0; i < count; ++i) out[i] = n[i] == kMaskedI16 ? nan : Decode(n[i], decimals, scale);

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "trackwave/store/sample_codec.hpp"
+#include "trackwave/core/error.hpp"
 #include "trackwave/core/units.hpp"
 #include "trackwave/store/database.hpp"
 
@@ -30,7 +31,7 @@ std::vector<double> RoundTrip(const std::vector<double>& v, SampleEncoding* used
   const auto e = EncodeSamples(v);
   if (used) *used = e.encoding;
   std::vector<double> out(v.size());
-  DecodeSamples(e.encoding, e.decimals, e.scale, e.data(v), v.size(), out.data());
+  DecodeSamples(e.encoding, e.decimals, e.scale, e.data(v), v.size(), out.data(), e.packing, e.size_bytes(v));
   return out;
 }
 
@@ -104,6 +105,73 @@ TEST(SampleCodec, TheWholeChannelDecidesNotItsFirstSamples) {
   const std::vector<double> masked(5000, kNaN);
   ExpectSame(RoundTrip(masked, &used), masked);
   EXPECT_NE(used, SampleEncoding::kF64);
+}
+
+// A recording car's channel changes by a few hundredths of a millimetre from one sample to the
+// next: packed as one byte a sample, with the larger steps, masked samples and int32 channels
+// escaped, and decoded exactly.
+TEST(SampleCodec, SmoothChannelsArePackedAsChangesAndDecodeExactly) {
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> step(-40, 40);
+  std::vector<double> level, wide;
+  long long n = 0, m = 1000000;
+  for (int i = 0; i < 50000; ++i) {
+    n += step(rng);
+    if (i % 1000 == 7) n += (i / 1000) % 2 ? -3000 : 3000;  // steps of 3 mm: escaped
+    m += step(rng);                // outside int16: an int32 channel, packed too
+    level.push_back(i % 499 == 0 ? kNaN : Read(n, 3, units::kMetresPerMillimetre));
+    wide.push_back(Read(m, 3, units::kMetresPerMillimetre));
+  }
+  for (auto* v : {&level, &wide}) {
+    const auto e = EncodeSamples(*v);
+    EXPECT_EQ(e.packing, SamplePacking::kDelta8);
+    EXPECT_LT(e.size_bytes(*v), v->size() * 12 / 10);  // about a byte a sample
+    EXPECT_EQ(e.count(*v), v->size());
+    ExpectSame(RoundTrip(*v), *v);
+  }
+  EXPECT_EQ(EncodeSamples(level).encoding, SampleEncoding::kI16);
+  EXPECT_EQ(EncodeSamples(wide).encoding, SampleEncoding::kI32);
+  // Cut short, or with bytes to spare: refused, not read past its end.
+  const auto e = EncodeSamples(level);
+  std::vector<double> out(level.size());
+  EXPECT_THROW(DecodeSamples(e.encoding, e.decimals, e.scale, e.data(level), level.size(), out.data(), e.packing,
+                             e.size_bytes(level) - 1),
+               std::invalid_argument);
+  EXPECT_THROW(DecodeSamples(e.encoding, e.decimals, e.scale, e.data(level), level.size() - 1, out.data(), e.packing,
+                             e.size_bytes(level)),
+               std::invalid_argument);
+}
+
+TEST(SampleCodec, APackedBlobCutShortInTheDatabaseIsAStorageErrorNamingIt) {
+  const std::string path = ::testing::TempDir() + "trackwave_packed_blob.db";
+  std::remove(path.c_str());
+  TrackRecord r;
+  Segment s;
+  s.start_chainage_m = 0;
+  s.spacing_m = 0.25;
+  for (int i = 0; i < 5000; ++i) s.channels[Channel::kLlLeft].push_back(Read(i % 50, 3, units::kMetresPerMillimetre));
+  r.segments.push_back(s);
+  long long id = 0;
+  {
+    Database db(path);
+    id = db.InsertRun({"f.csv", "h", 1, "p", "{}", 0.5, 100}, r);
+    ExpectSame(db.LoadRecord(id).segments.at(0).channels.at(Channel::kLlLeft), s.channels[Channel::kLlLeft]);
+  }
+  {
+    SQLite::Database raw(path, SQLite::OPEN_READWRITE);
+    EXPECT_EQ(raw.execAndGet("SELECT packing FROM segment_samples").getString(), "delta8");
+    raw.exec("UPDATE segment_samples SET data = substr(data, 1, length(data) - 3)");
+  }
+  Database db(path);
+  try {
+    db.LoadRecord(id);
+    FAIL() << "expected a StorageError";
+  } catch (const StorageError& e) {
+    EXPECT_NE(std::string(e.what()).find("sample blob for channel ll_left: packed sample blob ends after"),
+              std::string::npos)
+        << e.what();
+  }
+  std::remove(path.c_str());
 }
 
 TEST(SampleCodec, StoredRunsDecodeToTheRecordAndTakeAQuarterOfTheSpace) {
