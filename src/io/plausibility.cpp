@@ -110,7 +110,7 @@ Plausibility CheckPlausibility(const RawTable& t) {
       (out.median_step_m < kMinRowSpacingM || out.median_step_m > kMaxRowSpacingM)) {
     const bool small = out.median_step_m < kMinRowSpacingM;
     throw InputError(fmt::format(
-        "{}: chainage: rows {:.6g} m apart (median step; e.g. line {} at {:.6g} m, line {} at {:.6g} m): expected "
+        "{}: chainage: rows {:.6g} m apart (median step; e.g. line {} at {:.10g} m, line {} at {:.10g} m): expected "
         "{:g}-{:g} m between the rows of a longitudinal level or alignment record (recording cars sample every "
         "0.1-1 m){}",
         t.origin, out.median_step_m, t.LineOf(at), t.chainage_m[at], t.LineOf(at + 1), t.chainage_m[at + 1],
