@@ -134,7 +134,7 @@ int RunAnalyze(const std::vector<std::string>& args, Context& ctx) {
       "response-band", po::value<std::string>(), "model input band MIN:MAX [m] for every output (default: the run's range within 1.5-200 m; the wheel-rail outputs from 3 m)")(
       "travel", po::value<std::string>(), "direction the scored trains run: increasing or decreasing (default: the run's)")(
       "allowable-ms2", po::value<double>()->default_value(1.0), "allowable vertical carbody acceleration [m/s^2]")(
-      "allowable-lateral-ms2", po::value<double>()->default_value(0.6), "allowable lateral carbody acceleration [m/s^2]")(
+      "allowable-lateral-ms2", po::value<double>()->default_value(0.6, "0.6"), "allowable lateral carbody acceleration [m/s^2]")(
       "format", po::value<std::string>()->default_value("table"), "output: table or json");
   AddAnalysisOptions(opts);
   auto vm = ParseArgs(spec, args, opts, nullptr, ctx);

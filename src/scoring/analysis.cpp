@@ -94,6 +94,11 @@ dsp::WavelengthRange RunResolvableRange(const TrackRecord& record) {
                               meta("wavelength_max_m"));
 }
 
+double FilterSettlingLength(const dsp::Band& band, int order) {
+  const double decay_m = band.max_wavelength_m / (2.0 * units::kPi * std::sin(units::kPi / (2.0 * order)));
+  return std::log(100.0) * decay_m;
+}
+
 double BandCoverage(const dsp::Band& band, const dsp::WavelengthRange& range) {
   const double lo = std::max(band.min_wavelength_m, range.min_m);
   const double hi = std::min(band.max_wavelength_m, range.max_m);
@@ -286,6 +291,19 @@ AnalysisResult AnalyzeRecord(const TrackRecord& record, const ThresholdTable& th
           });
     }
     const auto expected_samples = static_cast<std::size_t>(std::llround(L / record.segments.front().spacing_m));
+    // Sections within each band's settling length of a segment end: flagged, not dropped.
+    std::vector<std::vector<char>> near_edge(bands.size(), std::vector<char>(section_total, 0));
+    for (std::size_t bi = 0; bi < bands.size(); ++bi) {
+      const double settle = FilterSettlingLength(bands[bi].band);
+      for (const auto& seg : record.segments) {
+        const double a = seg.start_chainage_m, b = seg.end_chainage_m();
+        for (double x : {a, std::max(a, b - settle)}) {
+          const double y = std::min(b, x + settle);
+          for (std::size_t k = section_of(x); k <= section_of(std::max(x, y - 1e-9)) && k < section_total; ++k)
+            near_edge[bi][k] = 1;
+        }
+      }
+    }
 
     for (std::size_t bi = 0; bi < bands.size(); ++bi) {
       for (std::size_t offset = 0; offset < section_total; ++offset) {
@@ -307,7 +325,8 @@ AnalysisResult AnalyzeRecord(const TrackRecord& record, const ThresholdTable& th
                              known_speed == section_speed_ms.end() ? kNaN : known_speed->second,
                              bands[bi].name == "sensitive" && known_row != section_row.end()
                                  ? known_row->second->management_amplitude_m
-                                 : kNaN});
+                                 : kNaN,
+                             near_edge[bi][offset] != 0});
         if (!resolved || valid < options.min_valid_fraction || a.count == 0) continue;
         auto speed_it = section_speed_ms.find(k);
         if (speed_it == section_speed_ms.end()) continue;
@@ -374,6 +393,30 @@ AnalysisResult AnalyzeRecord(const TrackRecord& record, const ThresholdTable& th
         result.warnings.push_back(std::move(w));
   }
   result.section_count = static_cast<std::size_t>(last - first + 1);
+  {
+    // One warning for the edge flags: each band's settling length and the flagged sections of
+    // the longest one (they include every other band's).
+    std::map<std::string, double> settle_by_band;
+    std::map<double, bool> flagged;  // section start -> flagged in the longest band
+    double longest = 0;
+    for (const auto& s : result.stats) {
+      if (std::isnan(s.std_m)) continue;
+      const std::string label = fmt::format("{} ({:g}-{:g} m)", s.band, s.min_wavelength_m, s.max_wavelength_m);
+      settle_by_band[label] = FilterSettlingLength(dsp::Band::Range(s.min_wavelength_m, s.max_wavelength_m));
+      longest = std::max(longest, s.max_wavelength_m);
+    }
+    for (const auto& s : result.stats)
+      if (s.near_edge && s.max_wavelength_m == longest) flagged[s.section_start_m] = true;
+    if (!flagged.empty()) {
+      std::string lengths, sections;
+      for (const auto& [label, m] : settle_by_band) lengths += fmt::format("{}{}: {:.0f} m", lengths.empty() ? "" : ", ", label, m);
+      for (const auto& [start, f] : flagged) sections += fmt::format("{}{:.0f}", sections.empty() ? "" : ", ", start);
+      result.warnings.push_back(fmt::format(
+          "{} sections lie within a band filter's settling length of a record end or gap ({}): their statistics are "
+          "biased by the filter's edge, kept and flagged near_edge (sections starting at {} m)",
+          flagged.size(), lengths, sections));
+    }
+  }
   const auto sys_max = record.metadata.find("wavelength_max_m");
   if (sys_max != record.metadata.end()) {
     if (const auto max_m = ParseReal(sys_max->second)) {

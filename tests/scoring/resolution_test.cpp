@@ -84,7 +84,8 @@ TEST(Resolution, ADThreeOnlyRunShowsDOneAndDTwoAsNotAvailableAndDoesNotScoreThem
   EXPECT_TRUE(res.findings.empty());
   EXPECT_TRUE(Warns(res, "D1 (3-25 m) not available: the run resolves 70-150 m (measurement system)"));
   EXPECT_TRUE(Warns(res, "S48 (24-96 m) not available"));
-  EXPECT_FALSE(Warns(res, "D3 (70-150 m)"));
+  EXPECT_FALSE(Warns(res, "D3 (70-150 m) partly"));
+  EXPECT_FALSE(Warns(res, "D3 (70-150 m) not available"));
 }
 
 TEST(Resolution, TheSameRunWithTheFullRangeScoresTheSensitiveWave) {

@@ -56,6 +56,10 @@ struct SectionStat {
   double speed_ms = std::numeric_limits<double>::quiet_NaN();  ///< the section's speed (NaN if none)
   /// For the sensitive band: the management amplitude it is scored against; NaN otherwise.
   double limit_m = std::numeric_limits<double>::quiet_NaN();
+  /// The section reaches within the band filter's settling length (FilterSettlingLength) of a
+  /// segment end (the record's ends or a gap): its statistics are biased by the filter's edge.
+  /// Kept and scored, flagged (and warned); not stored.
+  bool near_edge = false;
 };
 
 struct Finding {
@@ -80,6 +84,13 @@ struct AnalysisResult {
   std::vector<std::string> warnings;
   std::size_t section_count = 0;
 };
+
+/// The band filter's settling length: the distance from a record end (or gap) within which the
+/// zero-phase band-pass of order `order` still depends on how the record is extended beyond it.
+/// Its impulse response decays as exp(-2 pi sin(pi / 2n) |s| / lambda_max) (dsp/bandpass.cpp),
+/// so this is ln(100) = 4.6 of those decay lengths: the response has fallen below 1 % of its
+/// peak. Order 4: 1.92 lambda_max (D1 48 m, D2 134 m, D3 288 m for 150 m, 384 m for 200 m).
+double FilterSettlingLength(const dsp::Band& band, int order = 4);
 
 /// What a record resolves: dsp::ResolvableRange of its spacing, its longest segment and the
 /// measuring system's range in its metadata (wavelength_min_m, wavelength_max_m).
