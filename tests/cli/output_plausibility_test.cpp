@@ -72,6 +72,13 @@ TEST_F(OutputPlausibility, ReanalysingWithAVehicleKeepsTheStoredTableFindings) {
   EXPECT_NE(Run("analyze --help").out.find("--no-thresholds"), std::string::npos);
 }
 
+TEST_F(OutputPlausibility, HelpPrintsDefaultsAsWritten) {
+  // boost's default text of 0.6 was its 17-digit round trip, 0.59999999999999998.
+  const auto r = Run("analyze --help");
+  EXPECT_NE(r.out.find("(=0.6)"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("9999999"), std::string::npos) << r.out;
+}
+
 TEST_F(OutputPlausibility, BatchWithAVehicleUsesTheNewestStoredTableAsAnalyzeDoes) {
   const fs::path in = dir_ / "in", done = dir_ / "done", q = dir_ / "q";
   fs::create_directories(in);
