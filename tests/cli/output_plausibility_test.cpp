@@ -155,8 +155,11 @@ TEST_F(OutputPlausibility, SectionsTableAndCsvCarryTheBandStatisticsAndNaForBand
     }
     EXPECT_NEAR(std::stod(f[d3]), ll, 5e-4) << row;
     EXPECT_NEAR(std::stod(f[al_d3]), al, 5e-4) << row;
-    for (const auto& s : j["sections"][k]["statistics"])
-      if (s["band"] == "D1" || s["band"] == "D2") EXPECT_TRUE(s["std_mm"].is_null()) << s.dump();
+    for (const auto& s : j["sections"][k]["statistics"]) {
+      if (s["band"] == "D1" || s["band"] == "D2") {
+        EXPECT_TRUE(s["std_mm"].is_null()) << s.dump();
+      }
+    }
     ++k;
   }
   EXPECT_EQ(k, 10u);

@@ -119,8 +119,11 @@ TEST(Resolution, ARecordShorterThanTheBandIsNotScoredInIt) {
   TrackRecord r = Record(0.25, nullptr, nullptr);
   r.segments.front().channels[Channel::kLlLeft].resize(241);  // 60 m
   const auto res = AnalyzeRecord(r, ThresholdTable{}, {}, SpeedSource{}, AnalysisOptions{});
-  for (const auto& s : res.stats)
-    if (s.band == "D3") EXPECT_TRUE(std::isnan(s.std_m));
+  for (const auto& s : res.stats) {
+    if (s.band == "D3") {
+      EXPECT_TRUE(std::isnan(s.std_m));
+    }
+  }
   EXPECT_TRUE(Warns(res, "D3 (70-150 m) not available: the run resolves 0.5-60 m (sampling and record length)"));
 }
 
