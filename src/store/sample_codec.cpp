@@ -41,6 +41,59 @@ bool Probe(const std::vector<double>& values, int decimals, double scale) {
   return true;
 }
 
+// The doubles the integers -32 768..32 767 decode to for (decimals, scale), made by Decode
+// itself: comparing a sample with its entry is the exact check without a division a sample.
+// Kept per thread for the last two candidates (a file's channels share one or two).
+const double* Int16Decodes(int decimals, double scale) {
+  struct Table {
+    int decimals = -1;
+    double scale = 0;
+    std::vector<double> v;
+  };
+  thread_local Table tables[2];
+  thread_local int next = 0;
+  for (const auto& t : tables)
+    if (t.decimals == decimals && t.scale == scale) return t.v.data() + 32768;
+  Table& t = tables[next];
+  next ^= 1;
+  t.v.resize(65536);
+  for (int n = -32768; n <= 32767; ++n) t.v[static_cast<std::size_t>(n + 32768)] = Decode(n, decimals, scale);
+  t.decimals = decimals;
+  t.scale = scale;
+  return t.v.data() + 32768;
+}
+
+// Writes the int16 integers of `values` for (decimals, scale) into `out` if every sample inside
+// the int16 range (the minimum excepted: it marks masked samples) decodes back to itself (false
+// if one does not). `wide`: some sample lies outside that range, so the channel needs int32 (and
+// the pass with the division, ToIntegers, decides). Branch-free blocks, as ToIntegers.
+__attribute__((noinline, optimize("O3"))) bool ToInt16(const std::vector<double>& values, int decimals, double scale,
+                                                      std::int16_t* out, bool& wide) {
+  const double* decoded = Int16Decodes(decimals, scale);
+  const std::size_t n = values.size();
+  const double* v = values.data();
+  const double to_integer = kPow10[decimals] / scale;  // an estimate: the table check is exact
+  constexpr std::size_t kBlock = 1024;
+  int outside = 0;
+  for (std::size_t b = 0; b < n; b += kBlock) {
+    const std::size_t e = std::min(n, b + kBlock);
+    int exact = 1;
+    for (std::size_t i = b; i < e; ++i) {
+      const double x = v[i];
+      const double q = std::nearbyint(x * to_integer);
+      const int masked = x != x;
+      const int inside = std::abs(q) <= 32767.0;  // false for NaN
+      const auto k = static_cast<std::int32_t>(inside ? q : 0.0);
+      exact &= masked | !inside | (decoded[k] == x);
+      outside |= !masked & !inside;
+      out[i] = static_cast<std::int16_t>(masked ? kMaskedI16 : k);
+    }
+    if (!exact) return false;
+  }
+  wide = outside != 0;
+  return true;
+}
+
 // Writes the integers of `values` for (decimals, scale) into `out` as Int, clamped to its range,
 // with their range in [lo, hi], if every sample decodes back to itself (false if one does not).
 // Written as int16 straight away: only a channel whose integers leave that range takes a second
@@ -194,22 +247,24 @@ EncodedSamples EncodeSamples(const std::vector<double>& values) {
   for (double scale : kScales) {
     for (int d = 0; d <= kMaxDecimals; ++d) {
       if (!Probe(values, d, scale)) continue;  // most candidates fail at the first samples
-      std::int32_t lo = 0, hi = 0;
       i16.resize(values.size());
-      if (!ToIntegers(values, d, scale, i16.data(), lo, hi)) continue;
-      e.decimals = d;
-      e.scale = scale;
-      // The minimum is the masked marker: an integer equal to it is stored as int32.
-      const bool narrow = lo > kMaskedI16 && hi <= std::numeric_limits<std::int16_t>::max();
+      bool wide = false;
+      if (!ToInt16(values, d, scale, i16.data(), wide)) continue;
+      const bool narrow = !wide;
       if (narrow) {
         e.encoding = SampleEncoding::kI16;
         e.packed = PackDelta8(i16);
       } else {
+        // Outside int16 (or equal to its minimum, the masked marker): int32, checked with the
+        // division for every sample.
+        std::int32_t lo = 0, hi = 0;
         i32.resize(values.size());
-        ToIntegers(values, d, scale, i32.data(), lo, hi);  // exact: the pass above checked it
+        if (!ToIntegers(values, d, scale, i32.data(), lo, hi)) continue;
         e.encoding = SampleEncoding::kI32;
         e.packed = PackDelta8(i32);
       }
+      e.decimals = d;
+      e.scale = scale;
       // Packed where that is smaller (a channel that changes by more than 127 steps from one
       // sample to the next takes 5 bytes a sample packed).
       if (e.packed.size() < values.size() * BytesPerSample(e.encoding)) {
