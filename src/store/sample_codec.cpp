@@ -66,7 +66,8 @@ const double* Int16Decodes(int decimals, double scale) {
 // Writes the int16 integers of `values` for (decimals, scale) into `out` if every sample inside
 // the int16 range (the minimum excepted: it marks masked samples) decodes back to itself (false
 // if one does not). `wide`: some sample lies outside that range, so the channel needs int32 (and
-// the pass with the division, ToIntegers, decides). Branch-free blocks, as ToIntegers.
+// the pass with the division, ToInt32, decides). Branch-free blocks, so that the compiler
+// vectorises them.
 __attribute__((noinline, optimize("O3"))) bool ToInt16(const std::vector<double>& values, int decimals, double scale,
                                                       std::int16_t* out, bool& wide) {
   const double* decoded = Int16Decodes(decimals, scale);
@@ -94,24 +95,17 @@ __attribute__((noinline, optimize("O3"))) bool ToInt16(const std::vector<double>
   return true;
 }
 
-// Writes the integers of `values` for (decimals, scale) into `out` as Int, clamped to its range,
-// with their range in [lo, hi], if every sample decodes back to itself (false if one does not).
-// Written as int16 straight away: only a channel whose integers leave that range takes a second
-// pass, for int32. No early exit inside a block and no floating-point min/max, so that the
-// compiler vectorises the loops (6 ms for a 100 km record's 7 channels, store_benchmark).
-template <typename Int>
-__attribute__((noinline, optimize("O3"))) bool ToIntegers(const std::vector<double>& values, int decimals, double scale,
-                                                Int* out, std::int32_t& lo, std::int32_t& hi) {
+// Writes the int32 integers of `values` for (decimals, scale) into `out` if every sample decodes
+// back to itself (false if one does not): the pass for a channel ToInt16 found wide. Two simple
+// loops per block (one loop doing both is not vectorised): the check in doubles, then the
+// integers; a NaN (masked) becomes kMaskedI32.
+__attribute__((noinline, optimize("O3"))) bool ToInt32(const std::vector<double>& values, int decimals, double scale,
+                                                      std::int32_t* out) {
   const std::size_t n = values.size();
   const double* v = values.data();
   const double limit = static_cast<double>(std::numeric_limits<std::int32_t>::max());
   const double p10 = kPow10[decimals];
   const double to_integer = p10 / scale;  // an estimate: the check below is exact
-  constexpr Int kMasked = std::numeric_limits<Int>::min();
-  constexpr std::int32_t kLow = std::numeric_limits<Int>::min(), kHigh = std::numeric_limits<Int>::max();
-  std::int32_t l = std::numeric_limits<std::int32_t>::max(), h = std::numeric_limits<std::int32_t>::min();
-  // Two simple loops per block (one loop doing both is not vectorised): the check in doubles,
-  // then the integers and their range; a NaN (masked) becomes kMasked.
   constexpr std::size_t kBlock = 1024;
   double q[kBlock];
   for (std::size_t b = 0; b < n; b += kBlock) {
@@ -126,18 +120,9 @@ __attribute__((noinline, optimize("O3"))) bool ToIntegers(const std::vector<doub
       q[i] = decodes ? r : 0.0;
     }
     if (!exact) return false;
-    Int* o = out + b;
-    for (std::size_t i = 0; i < m; ++i) {
-      const int masked = x[i] != x[i];
-      const auto k = static_cast<std::int32_t>(q[i]);
-      l = std::min(l, masked ? l : k);
-      h = std::max(h, masked ? h : k);
-      // Clamped to Int's range: a channel that leaves it is written again as int32.
-      o[i] = masked ? kMasked : static_cast<Int>(std::min(kHigh, std::max(kLow, k)));
-    }
+    std::int32_t* o = out + b;
+    for (std::size_t i = 0; i < m; ++i) o[i] = x[i] != x[i] ? kMaskedI32 : static_cast<std::int32_t>(q[i]);
   }
-  lo = l;
-  hi = h;
   return true;
 }
 
@@ -250,16 +235,14 @@ EncodedSamples EncodeSamples(const std::vector<double>& values) {
       i16.resize(values.size());
       bool wide = false;
       if (!ToInt16(values, d, scale, i16.data(), wide)) continue;
-      const bool narrow = !wide;
-      if (narrow) {
+      if (!wide) {
         e.encoding = SampleEncoding::kI16;
         e.packed = PackDelta8(i16);
       } else {
         // Outside int16 (or equal to its minimum, the masked marker): int32, checked with the
         // division for every sample.
-        std::int32_t lo = 0, hi = 0;
         i32.resize(values.size());
-        if (!ToIntegers(values, d, scale, i32.data(), lo, hi)) continue;
+        if (!ToInt32(values, d, scale, i32.data())) continue;
         e.encoding = SampleEncoding::kI32;
         e.packed = PackDelta8(i32);
       }
@@ -272,8 +255,8 @@ EncodedSamples EncodeSamples(const std::vector<double>& values) {
         e.packed_count = values.size();
       } else {
         e.packed = {};
-        if (narrow) e.i16 = i16;
-        else e.i32 = i32;
+        if (wide) e.i32 = i32;
+        else e.i16 = i16;
       }
       return e;
     }

@@ -168,8 +168,9 @@ class Database {
   Database& operator=(const Database&) = delete;
 
   /// synchronous = FULL: a commit is on disk when Commit() returns, even across a power loss
-  /// (the default, NORMAL, may lose the last commits then, never consistency). The batch sets
-  /// it because it moves a file out of its inbox once its commit has returned.
+  /// (the default, NORMAL, may lose the last commits then, never consistency). A batch of one
+  /// file sets it because it moves the file out of its inbox once its commit has returned; with
+  /// several files the batch syncs the log with SyncWal on a thread of its own instead.
   void RequireDurableCommits();
 
   /// Leaves checkpointing the write-ahead log to CheckpointWal() on another connection: with
