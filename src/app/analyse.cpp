@@ -50,18 +50,33 @@ AnalysisPlan MakeAnalysisPlan(store::Database& db, const AnalysisRequest& req) {
   return plan;
 }
 
-scoring::AnalysisResult AnalyseRecord(const TrackRecord& record, const AnalysisPlan& plan) {
-  return scoring::AnalyzeRecord(record, plan.thresholds.table, plan.limits.limits, plan.speeds, plan.options);
+scoring::AnalysisResult AnalyseRecord(const TrackRecord& record, const AnalysisPlan& plan,
+                                      const std::function<void(const scoring::AnalysisResult&)>& channel_done) {
+  return scoring::AnalyzeRecord(record, plan.thresholds.table, plan.limits.limits, plan.speeds, plan.options,
+                                channel_done);
 }
 
-long long StoreRunAnalysis(store::Database& db, long long run_id, const scoring::AnalysisResult& result,
-                           const AnalysisPlan& plan, bool aligned) {
+namespace {
+store::AnalysisLabels LabelsOf(const AnalysisPlan& plan, bool aligned) {
   store::AnalysisLabels labels;
   labels.chainage_frame = aligned ? "aligned" : "recorded";
   labels.filter_response = dsp::ToString(plan.options.filter_response);
-  const auto table_id = plan.thresholds.table_id > 0 ? std::optional<long long>(plan.thresholds.table_id) : std::nullopt;
-  return db.StoreAnalysis(run_id, result, table_id, plan.thresholds.label, plan.config_json,
-                          plan.limits.table_id, labels);
+  return labels;
+}
+std::optional<long long> TableIdOf(const AnalysisPlan& plan) {
+  return plan.thresholds.table_id > 0 ? std::optional<long long>(plan.thresholds.table_id) : std::nullopt;
+}
+}  // namespace
+
+long long StoreRunAnalysis(store::Database& db, long long run_id, const scoring::AnalysisResult& result,
+                           const AnalysisPlan& plan, bool aligned) {
+  return db.StoreAnalysis(run_id, result, TableIdOf(plan), plan.thresholds.label, plan.config_json,
+                          plan.limits.table_id, LabelsOf(plan, aligned));
+}
+
+long long BeginRunAnalysis(store::Database& db, long long run_id, const AnalysisPlan& plan, bool aligned) {
+  return db.BeginAnalysis(run_id, TableIdOf(plan), plan.thresholds.label, plan.config_json, plan.limits.table_id,
+                          LabelsOf(plan, aligned));
 }
 
 RunAnalysis AnalyseRun(store::Database& db, long long run_id, const AnalysisPlan& plan) {

@@ -14,6 +14,7 @@
 #include <deque>
 #include <exception>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <memory>
 #include <mutex>
@@ -26,6 +27,7 @@
 #include "trackwave/app/ingest.hpp"
 #include "trackwave/app/report.hpp"
 #include "trackwave/core/error.hpp"
+#include "trackwave/core/shared_loop.hpp"
 
 namespace trackwave::app {
 
@@ -34,8 +36,9 @@ namespace fs = std::filesystem;
 namespace {
 
 // What a worker makes of one file: everything but the database. It is handed to the writer
-// in two steps: the prepared run as soon as the file is read (the writer stores it while the
-// worker analyses), then the analysis and PSDs.
+// in steps: the prepared run as soon as the file is read (the writer stores it while the
+// worker computes the PSDs and analyses), the alignment when the analysis begins, each
+// channel's statistics as it is analysed (Pipeline::TakeChannelStats), then the rest.
 struct Computed {
   std::string path;
   std::shared_ptr<const PreparedRun> run;  ///< shared: the writer stores it, the worker analyses it
@@ -246,7 +249,7 @@ class Settler {
 // the writer. Reading needs only the files and their profiles, so it starts as soon as the
 // pipeline exists (see InboxPrefetch); what follows reading waits for Begin(), which brings
 // the analysis plans and the hashes already stored, known once the database is open.
-class Pipeline {
+class Pipeline : public core::LoopHelpers {
  public:
   Pipeline(const BatchOptions& options, std::vector<std::string> files)
       : profile_(options.profile), profile_map_(options.profile_map), files_(std::move(files)), slots_(files_.size()) {
@@ -308,6 +311,34 @@ class Pipeline {
     return out;
   }
 
+  // Once the file's analysis has begun (or ended, or failed): its alignment, as the worker
+  // found it (the reference fields of Computed; nothing is moved), and whether its channels'
+  // statistics will come through TakeChannelStats while it is analysed.
+  Computed TakeStart(std::size_t index, bool* streams) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    ready_.wait(lock, [&] { return slots_[index].started || slots_[index].analysed; });
+    const Slot& slot = slots_[index];
+    Computed out;
+    out.reference_looked_up = slot.c.reference_looked_up;
+    out.reference = slot.c.reference;
+    out.alignment = slot.c.alignment;
+    out.alignment_error = slot.c.alignment_error;
+    *streams = slot.started;
+    return out;
+  }
+
+  // The statistics of the channels analysed since the last call (appended to `out`), waiting
+  // for at least one unless the analysis has ended; true once it has ended (TakeAnalysis then
+  // returns at once, and every channel's statistics have been taken).
+  bool TakeChannelStats(std::size_t index, std::vector<std::vector<scoring::SectionStat>>& out) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    Slot& slot = slots_[index];
+    ready_.wait(lock, [&] { return !slot.channel_stats.empty() || slot.analysed; });
+    for (auto& part : slot.channel_stats) out.push_back(std::move(part));
+    slot.channel_stats.clear();
+    return slot.analysed;
+  }
+
   // The rest of the file's result (its PSDs, or the error computing them), in file order;
   // blocks until it is ready. Every slot is taken: the workers wait for it.
   Computed Take(std::size_t index) {
@@ -315,6 +346,7 @@ class Pipeline {
     ready_.wait(lock, [&] { return slots_[index].done; });
     Computed c = std::move(slots_[index].c);
     slots_[index].c = Computed{};
+    slots_[index].channel_stats.clear();
     c.run.reset();
     taken_ = index + 1;
     space_.notify_all();
@@ -334,10 +366,22 @@ class Pipeline {
  private:
   struct Slot {
     bool prepared = false;  ///< read: the writer may store the run
+    bool started = false;   ///< aligned (c's reference fields are set) and being analysed
     bool analysed = false;  ///< analysed (and aligned): the writer may store the analysis
     bool done = false;      ///< and its PSDs computed
     Computed c;
+    /// The statistics of the channels analysed so far, not yet taken (TakeChannelStats).
+    std::vector<std::vector<scoring::SectionStat>> channel_stats;
   };
+
+  // A step of a file (its channels' analyses or PSDs) that a free worker may join.
+  void Offer(std::shared_ptr<core::SharedLoop> loop) override {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      offered_.push_back(std::move(loop));
+    }
+    space_.notify_all();
+  }
 
   void Work() {
     for (;;) {
@@ -346,10 +390,32 @@ class Pipeline {
         std::unique_lock<std::mutex> lock(mutex_);
         // At most `jobs_` files are computed ahead of the writer: memory stays at a few files.
         space_.wait(lock, [&] { return stop_ || next_ >= files_.size() || next_ < taken_ + jobs_; });
-        if (stop_ || next_ >= files_.size()) return;
+        if (stop_) return;
+        if (next_ >= files_.size()) break;
         index = next_++;
       }
       Compute(index);
+    }
+    Help();
+  }
+
+  // No file is left to start: joins the steps of the files still computed (the last files'
+  // channels would otherwise leave this core idle), until every file is computed.
+  void Help() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    for (;;) {
+      while (!offered_.empty() && !offered_.front()->Open()) offered_.pop_front();
+      if (stop_ || (offered_.empty() && computed_ == files_.size())) return;
+      if (offered_.empty()) {
+        space_.wait(lock);
+        continue;
+      }
+      const std::shared_ptr<core::SharedLoop> loop = offered_.front();
+      lock.unlock();
+      trace::Mark("helping");
+      loop->Join();
+      trace::Mark("helped");
+      lock.lock();
     }
   }
 
@@ -379,8 +445,10 @@ class Pipeline {
       slot.prepared = true;
       slot.analysed = done;
       slot.done = done;
+      if (done) ++computed_;
     }
     ready_.notify_all();
+    if (done) space_.notify_all();
   }
 
   io::ReaderProfile ProfileFor(const std::string& path) const {
@@ -410,6 +478,7 @@ class Pipeline {
     c.path = path;
     std::shared_ptr<const PreparedRun> run;
     bool read = false;
+    trace::Mark("reading");
     read = Guard(c, [&] {
       PreparedRun prepared = PrepareRun(path, ProfileFor(path), {}, {}, StepThreads());
       // A file behind the writer's next: the writer will be busy, so the sample blobs are
@@ -433,6 +502,18 @@ class Pipeline {
     c.run = run;
     // The writer stores the run meanwhile (with --jobs 1 it waits: one core, one step at a time).
     if (!serial_) Publish(index, Computed(c), false);
+    // The PSDs first, on the file's share of the cores: the analysis comes last, so that the
+    // writer, storing each channel's statistics as it is analysed, has only the last channel's
+    // left when the file is complete (PSDs computed last would be the file's whole tail).
+    Guard(c, [&] {
+      c.psds = GeometryPsds(run->record, options_->psd, nullptr, StepThreads(), this);
+      trace::Mark("psds done");
+    });
+    if (!c.error.empty() || c.fatal) {
+      c.psds.clear();
+      Finish(index, c, run);
+      return;
+    }
     {
       const unsigned threads = StepThreads();
       // A run of a track with a stored run is aligned here, against the earliest of them (read
@@ -466,11 +547,26 @@ class Pipeline {
         if (c.alignment) aligned = compare::ApplyCorrection(run->record, c.alignment->correction);
       }
       const TrackRecord& record = aligned ? *aligned : run->record;
+      // The writer learns the alignment now and stores each channel's statistics as soon as
+      // it is analysed, while the next is computed: at the end only the last channel's rows
+      // are left to store, not the whole file's (with two files ending together, both).
+      const bool stream = plan_ && !serial_;
+      if (stream) PublishStart(index, c);
       Guard(c, [&] {
         if (plan_) {
           AnalysisPlan plan = *plan_;
           plan.options.threads = static_cast<int>(threads);
-          c.analysis = AnalyseRecord(record, plan);
+          plan.options.helpers = this;
+          std::function<void(const scoring::AnalysisResult&)> channel_done;
+          if (stream)
+            channel_done = [this, index](const scoring::AnalysisResult& channel) {
+              {
+                std::lock_guard<std::mutex> lock(mutex_);
+                slots_[index].channel_stats.push_back(channel.stats);
+              }
+              ready_.notify_all();
+            };
+          c.analysis = AnalyseRecord(record, plan, channel_done);
         }
         if (plan_ && options_->response) c.response = ScoreRunResponse(record, *options_->response);
       });
@@ -480,24 +576,17 @@ class Pipeline {
       c.analysis.reset();
       c.response.reset();
     }
-    // The PSDs after the analysis, on this thread: the writer stores the analysis meanwhile
-    // (the PSDs are stored last, before the commit). Computed beside the analysis, they
-    // would take the cores the analyses need, and the last file's would finish no earlier.
-    // With --jobs 1 the writer hears of the file only once it is complete.
-    if (!serial_) PublishAnalysis(index, c);
-    if (c.error.empty() && !c.fatal) Guard(c, [&] {
-      c.psds = GeometryPsds(run->record, options_->psd);
-      trace::Mark("psds done");
-    });
-    if (!c.error.empty() || c.fatal) c.psds.clear();
+    Finish(index, c, run);
+  }
+
+  // The file is complete, or has failed: the writer may take the rest of it.
+  void Finish(std::size_t index, Computed& c, const std::shared_ptr<const PreparedRun>& run) {
     c.run.reset();  // the writer holds its own reference while it needs one
     {
       std::lock_guard<std::mutex> lock(mutex_);
       Slot& slot = slots_[index];
-      if (!slot.analysed) MoveAnalysis(c, slot.c);  // serial: all at once
+      MoveAnalysis(c, slot.c);
       slot.c.psds = std::move(c.psds);
-      slot.c.error = c.error;  // a PSD that failed: the writer rolls the file back
-      slot.c.fatal = c.fatal;
       if (!slot.prepared) {  // serial: the first the writer hears of this file
         slot.c.path = c.path;
         slot.c.sha256 = c.sha256;
@@ -506,8 +595,10 @@ class Pipeline {
       }
       slot.analysed = true;
       slot.done = true;  // slot.c.run stays until the writer has taken it
+      ++computed_;
     }
     ready_.notify_all();
+    space_.notify_all();  // a helping worker may be waiting for the last file
   }
 
   static void MoveAnalysis(Computed& from, Computed& to) {
@@ -521,11 +612,15 @@ class Pipeline {
     to.fatal = from.fatal;
   }
 
-  void PublishAnalysis(std::size_t index, Computed& c) {
+  void PublishStart(std::size_t index, const Computed& c) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      MoveAnalysis(c, slots_[index].c);
-      slots_[index].analysed = true;
+      Computed& to = slots_[index].c;
+      to.reference_looked_up = c.reference_looked_up;
+      to.reference = c.reference;
+      to.alignment = c.alignment;
+      to.alignment_error = c.alignment_error;
+      slots_[index].started = true;
     }
     ready_.notify_all();
   }
@@ -547,6 +642,8 @@ class Pipeline {
   std::condition_variable ready_, space_;
   std::vector<Slot> slots_;
   std::size_t next_ = 0, taken_ = 0;
+  std::size_t computed_ = 0;  ///< files whose slots are done
+  std::deque<std::shared_ptr<core::SharedLoop>> offered_;  ///< steps free workers may join (Help)
   bool stop_ = false;
   std::vector<std::thread> workers_;
 };
@@ -652,37 +749,55 @@ BatchSummary ProcessInbox(store::Database& db, const BatchOptions& options, Inbo
                               : StorePreparedRun(db, *c.run);
         trace::Mark("run stored");
         out.run_id = stored.run_id;
+        bool streams = false;
+        const Computed start = pipeline.TakeStart(k, &streams);
+        bool aligned = false;
+        bool worker_analysis_stands = true;  // else: aligned here and analysed again
+        std::optional<compare::ChainageCorrection> correction;
+        if (!stored.duplicate) {
+          const auto reference = ReferenceOf(db, stored.run_id);
+          if (start.reference_looked_up && start.reference == reference) {
+            // The worker aligned the run to its reference: its alignment and analysis stand.
+            if (start.alignment) {
+              StoreAlignment(db, stored.run_id, *reference, *start.alignment);
+              aligned = true;
+            } else if (!start.alignment_error.empty()) {
+              out.notes.push_back(fmt::format("not aligned to run {}: run {} against run {}: {}", *reference,
+                                              stored.run_id, *reference, start.alignment_error));
+            }
+          } else {
+            // The reference is a run of this batch (or the worker could not read it): aligned
+            // here, from the record in memory, and analysed again on aligned chainage.
+            correction = AlignToReference(db, stored.run_id, c.run->record, static_cast<unsigned>(pipeline.cores()),
+                                          &out.notes);
+            aligned = correction.has_value();
+            worker_analysis_stands = !correction && !start.alignment;
+          }
+        }
+        // The analysis's statistics as the worker's channels finish (it stands, and it streams).
+        std::optional<long long> analysis_id;
+        std::size_t stats_stored = 0;
+        if (!stored.duplicate && options.analysis && worker_analysis_stands && streams) {
+          analysis_id = BeginRunAnalysis(db, stored.run_id, *options.analysis, aligned);
+          for (bool ended = false; !ended;) {
+            std::vector<std::vector<scoring::SectionStat>> parts;
+            ended = pipeline.TakeChannelStats(k, parts);
+            for (const auto& part : parts) {
+              db.AddSectionStats(*analysis_id, part);
+              stats_stored += part.size();
+            }
+          }
+        }
         Computed rest = pipeline.TakeAnalysis(k);
         trace::Mark("analysis taken");
         if (rest.fatal) std::rethrow_exception(rest.fatal);
         if (!rest.error.empty()) throw InputError(rest.error);  // rolls the run back
         c.analysis = std::move(rest.analysis);
         c.response = std::move(rest.response);
-        bool aligned = false;
         std::optional<TrackRecord> to_analyse;  // when the worker's analysis does not stand
-        if (!stored.duplicate) {
-          const auto reference = ReferenceOf(db, stored.run_id);
-          if (rest.reference_looked_up && rest.reference == reference) {
-            // The worker aligned the run to its reference: its alignment and analysis stand.
-            if (rest.alignment) {
-              StoreAlignment(db, stored.run_id, *reference, *rest.alignment);
-              aligned = true;
-            } else if (!rest.alignment_error.empty()) {
-              out.notes.push_back(fmt::format("not aligned to run {}: run {} against run {}: {}", *reference,
-                                              stored.run_id, *reference, rest.alignment_error));
-            }
-          } else {
-            // The reference is a run of this batch (or the worker could not read it): aligned
-            // here, from the record in memory, and analysed again on aligned chainage.
-            const auto correction = AlignToReference(db, stored.run_id, c.run->record,
-                                                     static_cast<unsigned>(pipeline.cores()), &out.notes);
-            aligned = correction.has_value();
-            if (options.analysis) {
-              if (correction) to_analyse = compare::ApplyCorrection(c.run->record, *correction);
-              else if (rest.alignment) to_analyse = c.run->record;  // the worker's correction does not apply
-            }
-          }
-        }
+        if (!worker_analysis_stands && options.analysis) to_analyse = correction
+                                                                         ? compare::ApplyCorrection(c.run->record, *correction)
+                                                                         : c.run->record;
         c.run.reset();
         if (stored.duplicate) {
           out.status = BatchStatus::kDuplicate;
@@ -698,10 +813,18 @@ BatchSummary ProcessInbox(store::Database& db, const BatchOptions& options, Inbo
             to_analyse.reset();
           }
           if (c.analysis) {
-            const long long analysis_id = StoreRunAnalysis(db, stored.run_id, *c.analysis, *options.analysis, aligned);
+            if (analysis_id) {
+              // Every channel's statistics came before the analysis ended.
+              if (stats_stored != c.analysis->stats.size())
+                throw std::logic_error(fmt::format("batch: {} of {} section statistics streamed", stats_stored,
+                                                   c.analysis->stats.size()));
+              db.FinishAnalysis(*analysis_id, stored.run_id, *c.analysis);
+            } else {
+              analysis_id = StoreRunAnalysis(db, stored.run_id, *c.analysis, *options.analysis, aligned);
+            }
             out.findings = CountBySeverity(*c.analysis);
             if (c.response) {
-              StoreRunResponse(db, analysis_id, stored.run_id, *c.response, *options.response);
+              StoreRunResponse(db, *analysis_id, stored.run_id, *c.response, *options.response);
               for (const auto& f : c.response->findings)
                 if (f.severity >= 1 && f.severity <= 3) out.findings[static_cast<std::size_t>(f.severity)]++;
             }

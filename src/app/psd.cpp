@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <optional>
 
 #include "trackwave/core/error.hpp"
 #include "trackwave/dsp/welch.hpp"
@@ -41,15 +42,25 @@ store::StoredPsd ComputePsd(const TrackRecord& rec, Channel ch, const PsdSetting
 }
 
 std::vector<store::StoredPsd> GeometryPsds(const TrackRecord& rec, const PsdSettings& settings,
-                                           std::vector<std::string>* skipped) {
-  std::vector<store::StoredPsd> out;
-  for (Channel c : {Channel::kLlLeft, Channel::kLlRight, Channel::kAlLeft, Channel::kAlRight}) {
-    if (!rec.Has(c)) continue;
+                                           std::vector<std::string>* skipped, unsigned threads,
+                                           core::LoopHelpers* helpers) {
+  std::vector<Channel> channels;
+  for (Channel c : {Channel::kLlLeft, Channel::kLlRight, Channel::kAlLeft, Channel::kAlRight})
+    if (rec.Has(c)) channels.push_back(c);
+  // Each channel's PSD or why it has none; anything else thrown stops them all.
+  std::vector<std::optional<store::StoredPsd>> psds(channels.size());
+  std::vector<std::string> why(channels.size());
+  core::RunShared(channels.size(), threads, helpers, [&](std::size_t i) {
     try {
-      out.push_back(ComputePsd(rec, c, settings));
+      psds[i] = ComputePsd(rec, channels[i], settings);
     } catch (const NumericalError& e) {
-      if (skipped) skipped->push_back(fmt::format("no {} PSD: {}", Info(c).name, e.what()));
+      why[i] = fmt::format("no {} PSD: {}", Info(channels[i]).name, e.what());
     }
+  });
+  std::vector<store::StoredPsd> out;
+  for (std::size_t i = 0; i < channels.size(); ++i) {
+    if (psds[i]) out.push_back(std::move(*psds[i]));
+    else if (skipped) skipped->push_back(why[i]);
   }
   return out;
 }

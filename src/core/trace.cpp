@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <atomic>
+#include <ctime>
 
 namespace trackwave::trace {
 namespace {
@@ -28,8 +29,14 @@ void Mark(std::string_view what) {
   // the steps that run at once can be told apart.
   static std::atomic<int> threads{0};
   thread_local const int thread = threads++;
+  // The thread's own CPU time beside the wall time: a step that takes longer than its CPU time
+  // waited (for a core, a lock or the disk).
+  timespec cpu{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu);
+  const double cpu_ms = static_cast<double>(cpu.tv_sec) * 1e3 + static_cast<double>(cpu.tv_nsec) * 1e-6;
   // One fprintf per mark: stdio locks the stream, so lines from threads do not interleave.
-  std::fprintf(stderr, "trace %9.3f ms  [%d] %.*s\n", ms, thread, static_cast<int>(what.size()), what.data());
+  std::fprintf(stderr, "trace %9.3f ms  [%d] %.*s  (thread cpu %.3f ms)\n", ms, thread, static_cast<int>(what.size()),
+               what.data(), cpu_ms);
 }
 
 }  // namespace trackwave::trace

@@ -127,7 +127,8 @@ const char* SeverityName(int s) {
 
 AnalysisResult AnalyzeRecord(const TrackRecord& record, const ThresholdTable& thresholds,
                              const std::vector<DefectLimit>& limits, const SpeedSource& speeds,
-                             const AnalysisOptions& options) {
+                             const AnalysisOptions& options,
+                             const std::function<void(const AnalysisResult& channel)>& channel_done) {
   if (auto why = options.Validate(); !why.empty()) throw ConfigError("analysis: " + why);
   // An empty table (no rows) skips the long-wave scoring: statistics and defect limits only.
   const bool table_scoring = !thresholds.rows.empty();
@@ -369,21 +370,10 @@ AnalysisResult AnalyzeRecord(const TrackRecord& record, const ThresholdTable& th
   const unsigned threads = std::min<unsigned>(static_cast<unsigned>(present.size()),
                                               options.threads > 0 ? static_cast<unsigned>(options.threads)
                                                                   : std::max(1u, std::thread::hardware_concurrency()));
-  std::atomic<std::size_t> next{0};
-  std::vector<std::exception_ptr> errors(threads);
-  auto worker = [&](unsigned w) {
-    try {
-      for (std::size_t i = next++; i < present.size(); i = next++) analyze_channel(present[i], partial[i]);
-    } catch (...) {
-      errors[w] = std::current_exception();
-    }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned w = 1; w < threads; ++w) pool.emplace_back(worker, w);
-  worker(0);
-  for (auto& t : pool) t.join();
-  for (const auto& e : errors)
-    if (e) std::rethrow_exception(e);
+  core::RunShared(present.size(), threads, options.helpers, [&](std::size_t i) {
+    analyze_channel(present[i], partial[i]);
+    if (channel_done) channel_done(partial[i]);
+  });
   for (auto& part : partial) {
     result.stats.insert(result.stats.end(), part.stats.begin(), part.stats.end());
     result.findings.insert(result.findings.end(), part.findings.begin(), part.findings.end());

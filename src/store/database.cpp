@@ -481,9 +481,24 @@ long long Database::StoreAnalysis(long long run_id, const scoring::AnalysisResul
                                   const AnalysisLabels& labels) {
   try {
     Savepoint tx(*db_);
+    const long long aid = BeginAnalysis(run_id, threshold_table_id, threshold_source, config_json, limit_table_id, labels);
+    AddSectionStats(aid, result.stats);
+    FinishAnalysis(aid, run_id, result);
+    tx.Release();
+    return aid;
+  } catch (const SQLite::Exception& e) {
+    ThrowStorageError(path_, fmt::format("storing the analysis of run {}", run_id), e);
+  }
+}
+
+long long Database::BeginAnalysis(long long run_id, std::optional<long long> threshold_table_id,
+                                  const std::string& threshold_source, const std::string& config_json,
+                                  std::optional<long long> limit_table_id, const AnalysisLabels& labels) {
+  try {
     SQLite::Statement del(*db_, "DELETE FROM analyses WHERE run_id = ?");
     del.bind(1, static_cast<int64_t>(run_id));
     del.exec();
+    // Warnings and section count are those of the finished analysis (FinishAnalysis).
     SQLite::Statement ins(*db_, R"(INSERT INTO analyses (run_id, analysed_at, tool_version, threshold_table_id,
         threshold_source, config_json, warnings_json, section_count, limit_table_id, chainage_frame,
         filter_response) VALUES (?,?,?,?,?,?,?,?,?,?,?))");
@@ -494,14 +509,22 @@ long long Database::StoreAnalysis(long long run_id, const scoring::AnalysisResul
     else ins.bind(4);
     ins.bind(5, threshold_source);
     ins.bind(6, config_json);
-    ins.bind(7, nlohmann::json(result.warnings).dump());
-    ins.bind(8, static_cast<int64_t>(result.section_count));
+    ins.bind(7, "[]");
+    ins.bind(8, static_cast<int64_t>(0));
     if (limit_table_id) ins.bind(9, static_cast<int64_t>(*limit_table_id));
     else ins.bind(9);
     ins.bind(10, labels.chainage_frame);
     ins.bind(11, labels.filter_response);
     ins.exec();
-    const long long aid = db_->getLastInsertRowid();
+    return db_->getLastInsertRowid();
+  } catch (const SQLite::Exception& e) {
+    ThrowStorageError(path_, fmt::format("storing the analysis of run {}", run_id), e);
+  }
+}
+
+void Database::AddSectionStats(long long analysis_id, const std::vector<scoring::SectionStat>& stats) {
+  try {
+    const long long aid = analysis_id;
     // Many rows per statement: a 100 km run has thousands of rows, and one statement step per
     // row cost the batch's single writer more than the rows themselves (store_benchmark).
     constexpr std::size_t kRowsPerInsert = 64;
@@ -515,7 +538,6 @@ long long Database::StoreAnalysis(long long run_id, const scoring::AnalysisResul
     };
     std::optional<SQLite::Statement> full, rest;
     std::map<Channel, std::string> channel_names;
-    const auto& stats = result.stats;
     for (std::size_t first = 0; first < stats.size(); first += kRowsPerInsert) {
       const std::size_t rows = std::min(kRowsPerInsert, stats.size() - first);
       auto& slot = rows == kRowsPerInsert ? full : rest;
@@ -544,9 +566,19 @@ long long Database::StoreAnalysis(long long run_id, const scoring::AnalysisResul
       st.exec();
       st.reset();
     }
-    detail::InsertFindings(*db_, aid, run_id, result.findings, detail::FindingValueUnit::kMillimetres);
-    tx.Release();
-    return aid;
+  } catch (const SQLite::Exception& e) {
+    ThrowStorageError(path_, fmt::format("storing the section statistics of analysis {}", analysis_id), e);
+  }
+}
+
+void Database::FinishAnalysis(long long analysis_id, long long run_id, const scoring::AnalysisResult& result) {
+  try {
+    detail::InsertFindings(*db_, analysis_id, run_id, result.findings, detail::FindingValueUnit::kMillimetres);
+    SQLite::Statement up(*db_, "UPDATE analyses SET warnings_json = ?, section_count = ? WHERE id = ?");
+    up.bind(1, nlohmann::json(result.warnings).dump());
+    up.bind(2, static_cast<int64_t>(result.section_count));
+    up.bind(3, static_cast<int64_t>(analysis_id));
+    up.exec();
   } catch (const SQLite::Exception& e) {
     ThrowStorageError(path_, fmt::format("storing the analysis of run {}", run_id), e);
   }

@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The inbox use case, the batch lock and format recognition, without the command line.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -199,6 +201,69 @@ TEST_F(Batch, ARerunAddsNothingAndTheJobCountChangesNothing) {
   }
   EXPECT_EQ(ids[0], ids[1]);
   EXPECT_EQ(findings[0], findings[1]);
+}
+
+// With more than one core the writer stores each channel's statistics while the next channel is
+// analysed (and a worker whose files are done joins another file's channels); with --jobs 1 the
+// analysis is stored whole. Both store the same analysis: statistics, findings, warnings and
+// section count, and the same PSDs. One file alone is analysed on every core, its channels at
+// once; several files each on a core of their own.
+TEST_F(Batch, AnAnalysisStoredAsItIsComputedIsTheOneStoredWhole) {
+  struct Stored {
+    std::vector<std::string> warnings;
+    long long sections = 0;
+    std::vector<std::string> stats;  // each row's values to the last bit ("nan" for n/a), sorted
+    std::vector<std::string> findings;
+    std::size_t psds = 0;
+  };
+  auto load = [](const store::Database& db, long long run) {
+    Stored out;
+    const auto a = db.LoadAnalysis(run);
+    EXPECT_TRUE(a.has_value());
+    if (!a) return out;
+    out.warnings = a->warnings;
+    out.sections = a->section_count;
+    for (const auto& x : db.LoadSectionStats(a->id))
+      out.stats.push_back(fmt::format("{} {} {} {} {} {} {} {} {} {}", Info(x.channel).name, x.band, x.section_start_m,
+                                      x.min_wavelength_m, x.max_wavelength_m, x.std_m, x.peak_m, x.peak_chainage_m,
+                                      x.valid_fraction, x.limit_m));
+    std::sort(out.stats.begin(), out.stats.end());
+    for (const auto& f : db.QueryFindings(run, std::nullopt, 0))
+      out.findings.push_back(fmt::format("{} {} {} {} {}", f.finding.band, f.finding.section_start_m,
+                                         f.finding.value_m, f.finding.severity, f.finding.description));
+    std::sort(out.findings.begin(), out.findings.end());
+    out.psds = db.LoadPsds(run).size();
+    return out;
+  };
+  for (int files : {1, 3}) {
+    SCOPED_TRACE(::testing::Message() << files << " files");
+    std::map<int, std::vector<Stored>> by_jobs;
+    for (int jobs : {1, 2}) {
+      fs::remove_all(dir_);
+      SetUp();
+      for (int k = 0; k < files; ++k)
+        testing::WriteWaveTrack(dir_ / "inbox" / ("run" + std::to_string(k) + ".csv"), 3.0 + k, 10000 + 30000 * k,
+                                40001 + 8000 * k);
+      store::Database db(Db());
+      Plan(db);
+      options_.jobs = jobs;
+      const auto s = ProcessInbox(db, options_);
+      ASSERT_EQ(s.Count(BatchStatus::kIngested), files);
+      for (const auto& f : s.files) by_jobs[jobs].push_back(load(db, f.run_id));
+    }
+    ASSERT_EQ(by_jobs[1].size(), by_jobs[2].size());
+    for (std::size_t k = 0; k < by_jobs[1].size(); ++k) {
+      const Stored &whole = by_jobs[1][k], &streamed = by_jobs[2][k];
+      EXPECT_GT(whole.stats.size(), 100u);
+      EXPECT_GT(whole.sections, 0);
+      EXPECT_EQ(streamed.warnings, whole.warnings) << "run " << k;
+      EXPECT_EQ(streamed.sections, whole.sections) << "run " << k;
+      EXPECT_EQ(streamed.stats, whole.stats) << "run " << k;  // the same computation: equal, not near
+      EXPECT_EQ(streamed.findings, whole.findings) << "run " << k;
+      EXPECT_EQ(streamed.psds, whole.psds) << "run " << k;
+      EXPECT_EQ(whole.psds, 4u);
+    }
+  }
 }
 
 // The reference stored by an earlier batch: the worker aligns the run to it and analyses it on

@@ -44,13 +44,17 @@ struct AnalysisPlan {
 /// options. Throws ConfigError (bad table, no table stored) or InputError (unreadable file).
 AnalysisPlan MakeAnalysisPlan(store::Database& db, const AnalysisRequest& request);
 
-/// The analysis of one record (pure: no database).
-scoring::AnalysisResult AnalyseRecord(const TrackRecord& record, const AnalysisPlan& plan);
+/// The analysis of one record (pure: no database). `channel_done`: scoring::AnalyzeRecord's.
+scoring::AnalysisResult AnalyseRecord(const TrackRecord& record, const AnalysisPlan& plan,
+                                      const std::function<void(const scoring::AnalysisResult&)>& channel_done = {});
 
 /// Stores `result` as the run's analysis (replacing the previous one); returns its id.
 /// `aligned`: the record was on aligned chainage (app::LoadAlignedRecord), recorded with it.
 long long StoreRunAnalysis(store::Database& db, long long run_id, const scoring::AnalysisResult& result,
                            const AnalysisPlan& plan, bool aligned = false);
+/// StoreRunAnalysis's first step, for an analysis stored while it is computed
+/// (store::Database::BeginAnalysis; AddSectionStats and FinishAnalysis follow).
+long long BeginRunAnalysis(store::Database& db, long long run_id, const AnalysisPlan& plan, bool aligned);
 
 struct RunAnalysis {
   long long run_id = 0;

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "trackwave/core/record.hpp"
+#include "trackwave/core/shared_loop.hpp"
 #include "trackwave/store/database.hpp"
 
 namespace trackwave::app {
@@ -22,9 +23,11 @@ store::StoredPsd ComputePsd(const TrackRecord& record, Channel channel, const Ps
 
 /// The PSD of each geometry channel the record has (ll_left, ll_right, al_left, al_right). A
 /// channel on which no window fits (a record shorter than the window, a channel masked
-/// throughout) has none; `skipped`, if given, receives why.
+/// throughout) has none; `skipped`, if given, receives why. `threads` > 1 computes channels at
+/// once, as can `helpers` that join (the result is the same, in the same order).
 std::vector<store::StoredPsd> GeometryPsds(const TrackRecord& record, const PsdSettings& settings,
-                                           std::vector<std::string>* skipped = nullptr);
+                                           std::vector<std::string>* skipped = nullptr, unsigned threads = 1,
+                                           core::LoopHelpers* helpers = nullptr);
 
 /// Stores the PSDs with the run (each replaces one of the same channel, window and overlap).
 void StorePsds(store::Database& db, long long run_id, const std::vector<store::StoredPsd>& psds);

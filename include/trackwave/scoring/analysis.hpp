@@ -3,12 +3,14 @@
 /// Section analysis: split a record into sections on round chainage, compute band statistics
 /// per section and channel, and score them against management thresholds and defect limits.
 /// A pure function of its inputs: no files, no database.
+#include <functional>
 #include <limits>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "trackwave/core/record.hpp"
+#include "trackwave/core/shared_loop.hpp"
 #include "trackwave/dsp/bandpass.hpp"
 #include "trackwave/dsp/chord.hpp"
 #include "trackwave/scoring/tables.hpp"
@@ -32,6 +34,8 @@ struct AnalysisOptions {
   dsp::FilterResponse filter_response = dsp::FilterResponse::kSingle;
   /// Worker threads over channels; 0 = one per hardware thread. Results do not depend on it.
   int threads = 0;
+  /// Threads that may join the loop over channels once they are free (not owned; may be null).
+  core::LoopHelpers* helpers = nullptr;
   std::string Validate() const;
 };
 
@@ -109,9 +113,15 @@ inline constexpr double kMinBandCoverage = 0.5;
 /// The statistics of a band the run cannot resolve (BandCoverage < kMinBandCoverage, or its
 /// shortest wavelength below twice the spacing) are NaN with the section's valid fraction kept,
 /// and the result warns why; such a band is scored neither against the table nor the limits.
+///
+/// `channel_done`, when given, sees each channel's part of the result (its statistics, findings
+/// and warnings) as soon as that channel is analysed, before the whole result is ready: a writer
+/// can store one channel while the next is computed. It is called once per channel, from the
+/// thread that analysed it (several at once with options.threads > 1), and must not throw.
 AnalysisResult AnalyzeRecord(const TrackRecord& record, const ThresholdTable& thresholds,
                              const std::vector<DefectLimit>& limits, const SpeedSource& speeds,
-                             const AnalysisOptions& options);
+                             const AnalysisOptions& options,
+                             const std::function<void(const AnalysisResult& channel)>& channel_done = {});
 
 const char* SeverityName(int severity);
 

@@ -240,6 +240,16 @@ class Database {
                           std::optional<long long> threshold_table_id, const std::string& threshold_source,
                           const std::string& config_json,
                           std::optional<long long> limit_table_id = std::nullopt, const AnalysisLabels& labels = {});
+  /// StoreAnalysis in steps, for a writer that stores an analysis while it is computed:
+  /// BeginAnalysis replaces the run's analysis with a new row and returns its id, AddSectionStats
+  /// stores statistics as they are ready (a channel's at a time, in any order), FinishAnalysis
+  /// its findings, warnings and section count. Until FinishAnalysis the row is incomplete: the
+  /// steps belong inside one transaction (WriteTransaction), which commits only complete ones.
+  long long BeginAnalysis(long long run_id, std::optional<long long> threshold_table_id,
+                          const std::string& threshold_source, const std::string& config_json,
+                          std::optional<long long> limit_table_id, const AnalysisLabels& labels);
+  void AddSectionStats(long long analysis_id, const std::vector<scoring::SectionStat>& stats);
+  void FinishAnalysis(long long analysis_id, long long run_id, const scoring::AnalysisResult& result);
 
   /// Copies the runs of another trackwave database (same schema version) that are not here,
   /// by content hash, with their samples, repairs, analysis, findings and PSDs; threshold and
