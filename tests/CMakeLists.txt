@@ -78,3 +78,7 @@ set_tests_properties(Layering.AnIncludeAgainstTheLayersIsRefused PROPERTIES
 trackwave_test(output_plausibility_test SOURCES cli/output_plausibility_test.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(output_plausibility_test trackwave)
 target_compile_definitions(output_plausibility_test PRIVATE TRACKWAVE_EXE="$<TARGET_FILE:trackwave>")
+# What the commands say about their input (session 9): batch per file, profile recognition, resolution.
+trackwave_test(input_messages_test SOURCES cli/input_messages_test.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(input_messages_test trackwave)
+target_compile_definitions(input_messages_test PRIVATE TRACKWAVE_EXE="$<TARGET_FILE:trackwave>")

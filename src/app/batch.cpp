@@ -673,6 +673,15 @@ std::string BatchSummary::Json() const {
                    {"runs", runs},
                    {"findings", {{"watch", n[1]}, {"action", n[2]}, {"urgent", n[3]}}},
                    {"seconds", seconds}};
+  // Each file in order, with what ingest and the analysis said of it.
+  static constexpr const char* kStatus[] = {"ingested", "duplicate", "quarantined"};
+  nlohmann::json per_file = nlohmann::json::array();
+  for (const auto& f : files)
+    per_file.push_back({{"file", f.file}, {"status", kStatus[static_cast<int>(f.status)]},
+                        {"run_id", f.run_id ? nlohmann::json(f.run_id) : nlohmann::json(nullptr)},
+                        {"warnings", f.warnings}, {"bands", BandsJson(f.bands)}, {"notes", f.notes},
+                        {"report", f.report.empty() ? nlohmann::json(nullptr) : nlohmann::json(f.report)}});
+  j["per_file"] = per_file;
   return j.dump(2);
 }
 
@@ -749,6 +758,10 @@ BatchSummary ProcessInbox(store::Database& db, const BatchOptions& options, Inbo
                               : StorePreparedRun(db, *c.run);
         trace::Mark("run stored");
         out.run_id = stored.run_id;
+        if (!stored.duplicate) {  // what ingest would say of it
+          out.warnings = IngestWarnings(*c.run, stored.run_id);
+          out.bands = c.run->bands;
+        }
         bool streams = false;
         const Computed start = pipeline.TakeStart(k, &streams);
         bool aligned = false;

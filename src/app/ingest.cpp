@@ -11,6 +11,7 @@
 
 #include "trackwave/core/date.hpp"
 #include "trackwave/core/error.hpp"
+#include "trackwave/io/plausibility.hpp"
 #include "trackwave/io/reader.hpp"
 #include "trackwave/scoring/analysis.hpp"
 
@@ -53,6 +54,34 @@ std::vector<BandResolution> ResolvedBands(const dsp::WavelengthRange& range, con
   // the run has both.
   if (level) add("D3", Channel::kLlLeft, alignment ? "longitudinal level" : "");
   if (alignment) add("D3", Channel::kAlLeft, level ? "alignment" : "");
+  return out;
+}
+
+std::vector<std::string> UnresolvedBands(const std::vector<BandResolution>& bands) {
+  std::vector<std::string> out;
+  for (const auto& b : bands)
+    if (!b.Resolved()) out.push_back(fmt::format("{} {}", b.Label(), b.Coverage()));
+  return out;
+}
+
+nlohmann::json BandsJson(const std::vector<BandResolution>& bands) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& b : bands)
+    out.push_back({{"band", b.band.name},
+                   {"group", b.group.empty() ? nlohmann::json(nullptr) : nlohmann::json(b.group)},
+                   {"wavelength_m", {b.band.min_wavelength_m, b.band.max_wavelength_m}},
+                   {"coverage", b.Coverage()},
+                   {"coverage_share", b.coverage}});
+  return out;
+}
+
+std::vector<std::string> IngestWarnings(const PreparedRun& run, long long run_id) {
+  std::vector<std::string> out;
+  for (const auto& r : run.record.repairs)
+    if (io::IsWarning(r)) out.push_back(r.detail);
+  if (run.resolvable.Empty())
+    out.push_back(fmt::format("run {} resolves no wavelength ({}): none of its band statistics or scores can be trusted",
+                              run_id, run.resolvable.source));
   return out;
 }
 

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // trackwave batch: the nightly inbox run (app/batch.hpp does the work).
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <filesystem>
 #include <thread>
@@ -111,6 +112,8 @@ int RunBatch(const std::vector<std::string>& args, Context& ctx) {
       ctx.ProgressDone();
       ctx.err << "trackwave: error: " << f.reason << "\n";
     }
+    if (!f.warnings.empty()) ctx.ProgressDone();
+    for (const auto& w : f.warnings) ctx.err << fmt::format("trackwave: warning: {}: {}\n", f.file, w);
   });
   ctx.ProgressDone();
   const std::string json = summary.Json();
@@ -128,6 +131,10 @@ int RunBatch(const std::vector<std::string>& args, Context& ctx) {
         case app::BatchStatus::kIngested:
           ctx.out << fmt::format("{}: run {}, {} urgent, {} action, {} watch\n", name, f.run_id, f.findings[3],
                                  f.findings[2], f.findings[1]);
+          // As ingest says it: the bands the run does not fully resolve, then its warnings.
+          if (const auto lacking = app::UnresolvedBands(f.bands); !lacking.empty())
+            ctx.out << fmt::format("  bands: {}\n", fmt::join(lacking, ", "));
+          for (const auto& w : f.warnings) ctx.out << "  warning: " << w << "\n";
           if (!f.report.empty()) ctx.out << "  report: " << f.report << "\n";
           for (const auto& note : f.notes) ctx.out << "  note: " << note << "\n";
           break;

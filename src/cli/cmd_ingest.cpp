@@ -115,16 +115,8 @@ int RunIngest(const std::vector<std::string>& args, Context& ctx) {
       item["chainage_end_m"] = rec.segments.back().end_chainage_m();
       // null when the run resolves nothing (the bounds would read as an inverted range).
       item["resolvable_wavelength_m"] = range.Empty() ? nlohmann::json(nullptr) : nlohmann::json{range.min_m, range.max_m};
-      nlohmann::json bands = nlohmann::json::array();
-      std::vector<std::string> lacking;
-      for (const auto& b : outcome.run->bands) {
-        bands.push_back({{"band", b.band.name},
-                         {"group", b.group.empty() ? nlohmann::json(nullptr) : nlohmann::json(b.group)},
-                         {"wavelength_m", {b.band.min_wavelength_m, b.band.max_wavelength_m}},
-                         {"coverage", b.Coverage()}, {"coverage_share", b.coverage}});
-        if (!b.Resolved()) lacking.push_back(fmt::format("{} {}", b.Label(), b.Coverage()));
-      }
-      item["bands"] = bands;
+      item["bands"] = app::BandsJson(outcome.run->bands);
+      const auto lacking = app::UnresolvedBands(outcome.run->bands);
       nlohmann::json reps = nlohmann::json::array();
       for (const auto& r : rec.repairs) reps.push_back({{"kind", r.kind}, {"count", r.count}, {"detail", r.detail}});
       item["repairs"] = reps;
@@ -147,11 +139,8 @@ int RunIngest(const std::vector<std::string>& args, Context& ctx) {
         for (const auto& r : rec.repairs)
           if (!io::IsWarning(r)) ctx.out << fmt::format("  repair {}: {} ({})\n", r.kind, r.detail, r.count);
       }
-      for (const auto& r : rec.repairs)
-        if (io::IsWarning(r)) ctx.err << fmt::format("trackwave: warning: {}: {}\n", file, r.detail);
-      if (range.Empty())
-        ctx.err << fmt::format("trackwave: warning: {}: run {} resolves no wavelength ({}): none of its band "
-                               "statistics or scores can be trusted\n", file, id, range.source);
+      for (const auto& w : app::IngestWarnings(*outcome.run, id))
+        ctx.err << fmt::format("trackwave: warning: {}: {}\n", file, w);
       if (vm.count("align")) item["alignment"] = AlignNewRun(db, id, format == "table", ctx);
     } catch (const std::exception& e) {
       // A bad file is reported and skipped; the others go on. Storage and configuration

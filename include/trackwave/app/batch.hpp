@@ -18,6 +18,7 @@
 
 #include "trackwave/app/analyse.hpp"
 #include "trackwave/app/formats.hpp"
+#include "trackwave/app/ingest.hpp"
 #include "trackwave/app/psd.hpp"
 #include "trackwave/app/response.hpp"
 #include "trackwave/store/database.hpp"
@@ -47,6 +48,11 @@ struct BatchFile {
   long long run_id = 0;  ///< the stored run (ingested or duplicate)
   std::string reason;    ///< why it was quarantined
   std::vector<std::string> notes;  ///< what was not done for a stored file, and why
+  /// What `ingest` says of a new run: its warnings (app::IngestWarnings: suspect data, nothing
+  /// resolved) and the standard bands against what it resolves (app::ResolvedBands). Empty for
+  /// a duplicate or a quarantined file.
+  std::vector<std::string> warnings;
+  std::vector<BandResolution> bands;
   std::string report;              ///< the run's report (with BatchOptions::report_dir)
   std::array<int, 4> findings{0, 0, 0, 0};  ///< by severity, [1] watch .. [3] urgent
 };
@@ -57,7 +63,8 @@ struct BatchSummary {
   int Count(BatchStatus s) const;
   std::array<int, 4> Findings() const;
   /// {"files", "ingested", "duplicates", "quarantined": [{"file", "reason"}], "runs": [ids
-  /// ingested], "findings": {"watch", "action", "urgent"}, "seconds"}
+  /// ingested], "findings": {"watch", "action", "urgent"}, "seconds", "per_file": [{"file",
+  /// "status", "run_id", "warnings", "bands", "notes", "report"}]}
   std::string Json() const;
 };
 

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include "trackwave/core/record.hpp"
 #include "trackwave/dsp/bandpass.hpp"
 #include "trackwave/dsp/chord.hpp"
@@ -35,6 +37,13 @@ struct BandResolution {
 /// The standard bands against `range`, for the channel groups `record` has.
 std::vector<BandResolution> ResolvedBands(const dsp::WavelengthRange& range, const TrackRecord& record);
 
+/// The bands not fully resolved, as ingest's `bands:` line names them ("D3 alignment (70-200 m)
+/// partly resolved"); empty when every band is resolved.
+std::vector<std::string> UnresolvedBands(const std::vector<BandResolution>& bands);
+/// Every band as JSON: [{"band", "group", "wavelength_m": [min, max], "coverage", "coverage_share"}]
+/// (ingest's and batch's --format json).
+nlohmann::json BandsJson(const std::vector<BandResolution>& bands);
+
 /// A file read, validated and repaired, with its provenance: ready to store.
 struct PreparedRun {
   store::RunProvenance provenance;
@@ -60,6 +69,10 @@ struct IngestOutcome {
   bool duplicate = false;            ///< the same content was stored before: nothing added
   std::optional<PreparedRun> run;    ///< what was stored (empty for a duplicate)
 };
+
+/// What ingest warns of for a new run, stored as `run_id`, without the file's name: each
+/// suspect-data repair (io::IsWarning, e.g. suspect_units) and a run that resolves no wavelength.
+std::vector<std::string> IngestWarnings(const PreparedRun& run, long long run_id);
 
 /// Stores a prepared run (one savepoint; part of an enclosing store::WriteTransaction if one
 /// is open). A run whose content hash is stored by now is a duplicate.

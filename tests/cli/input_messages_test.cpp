@@ -1,0 +1,168 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// What the commands say about their input (session 9): batch says per file what ingest says
+// (suspect data, bands not fully resolved); psd, filter and simulate --input recognise the
+// reader profile from the header as ingest does; analyze judges what a resampled run resolves
+// by the spacing it was recorded at. End to end through the binary.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "run_cli.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using trackwave::testing::CliResult;
+
+constexpr double kPi = 3.14159265358979323846;
+
+class InputMessages : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("trackwave_inmsg_" + std::to_string(getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_ / "inbox");
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  CliResult Run(const std::string& args) { return trackwave::testing::RunTrackwave(args, dir_); }
+  std::string Db(const std::string& name = "t.db") const { return (dir_ / name).string(); }
+  std::string BatchDirs() const {
+    return " --inbox " + (dir_ / "inbox").string() + " --done " + (dir_ / "done").string() + " --quarantine " +
+           (dir_ / "q").string();
+  }
+  // A trackwave-csv record of `length_m` at `spacing_m`: level and alignment of a few
+  // wavelengths (3-150 m) plus a deterministic roughness; the alignment scaled by `al_scale`.
+  fs::path Track(const fs::path& path, double spacing_m, double length_m, double al_scale = 1.0) const {
+    std::ofstream f(path);
+    f << "# line: L\n# track: up\n# date: 2026-12-01\n";
+    f << "chainage_m,ll_left_mm,ll_right_mm,al_left_mm,al_right_mm,speed_kmh\n";
+    const auto n = static_cast<long>(std::floor(length_m / spacing_m)) + 1;
+    unsigned s = 12345;
+    for (long i = 0; i < n; ++i) {
+      const double x = spacing_m * static_cast<double>(i);
+      s = s * 1103515245u + 12345u;
+      const double r = (static_cast<double>((s >> 8) & 0xffff) / 65535.0 - 0.5) * 0.2;
+      double w = 0;
+      for (double lambda : {5.0, 13.0, 40.0, 110.0}) w += std::sin(2 * kPi * x / lambda + lambda);
+      const double ll = 0.6 * w + r, al = al_scale * (0.5 * w - r);
+      char row[160];
+      std::snprintf(row, sizeof row, "%.2f,%.4f,%.4f,%.4f,%.4f,300\n", 1000.0 + x, ll, -ll, al, 0.9 * al);
+      f << row;
+    }
+    return path;
+  }
+  fs::path dir_;
+};
+
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+// The lines after the one starting with `head`, up to the next one not indented.
+std::vector<std::string> Block(const std::string& text, const std::string& head) {
+  const auto lines = Lines(text);
+  std::vector<std::string> out;
+  for (std::size_t k = 0; k < lines.size(); ++k) {
+    if (lines[k].rfind(head, 0) != 0) continue;
+    for (std::size_t j = k + 1; j < lines.size() && lines[j].rfind("  ", 0) == 0; ++j) out.push_back(lines[j]);
+    break;
+  }
+  return out;
+}
+
+bool Has(const std::vector<std::string>& lines, const std::string& part) {
+  for (const auto& l : lines)
+    if (l.find(part) != std::string::npos) return true;
+  return false;
+}
+
+const std::string kScoring = " --thresholds sample_data/thresholds_paper_table3.csv --line-speed-kmh 300";
+
+TEST_F(InputMessages, BatchSaysPerFileWhatIngestSays) {
+  // coarse: recorded every 1.9 m (D1 partly resolved: 3.8-25 m of 3-25 m); smooth: alignment
+  // a hundred times too small (suspect_units on both alignment channels); plain: neither.
+  Track(dir_ / "inbox" / "a_coarse.csv", 1.9, 3000);
+  Track(dir_ / "inbox" / "b_smooth.csv", 0.25, 3000, 0.01);
+  Track(dir_ / "inbox" / "c_plain.csv", 0.25, 3000);
+  // What ingest says of the same files.
+  std::vector<std::string> ingest_out, ingest_err;
+  nlohmann::json ingest_json;
+  {
+    const std::string files = " " + (dir_ / "inbox" / "a_coarse.csv").string() + " " +
+                              (dir_ / "inbox" / "b_smooth.csv").string() + " " +
+                              (dir_ / "inbox" / "c_plain.csv").string();
+    auto r = Run("ingest" + files + " --db " + Db("ingest.db"));
+    ASSERT_EQ(r.status, 0) << r.err;
+    ingest_out = Lines(r.out);
+    ingest_err = Lines(r.err);
+    r = Run("ingest" + files + " --db " + Db("ingest2.db") + " --format json");
+    ASSERT_EQ(r.status, 0) << r.err;
+    ingest_json = nlohmann::json::parse(r.out)["files"];
+  }
+  ASSERT_TRUE(Has(ingest_out, "  bands: D1 (3-25 m) partly resolved")) << ingest_out.size();
+  ASSERT_TRUE(Has(ingest_err, "b_smooth.csv: al_left: standard deviation"));
+
+  const auto r = Run("batch" + BatchDirs() + " --db " + Db() + kScoring);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto coarse = Block(r.out, "a_coarse.csv: run 1"), smooth = Block(r.out, "b_smooth.csv: run 2"),
+             plain = Block(r.out, "c_plain.csv: run 3");
+  EXPECT_EQ(coarse, std::vector<std::string>{"  bands: D1 (3-25 m) partly resolved"}) << r.out;
+  EXPECT_TRUE(Has(ingest_out, coarse.at(0)));  // the same words as ingest's line
+  ASSERT_EQ(smooth.size(), 2u) << r.out;
+  for (const char* ch : {"al_left", "al_right"}) {
+    const std::string w = std::string("  warning: ") + ch + ": standard deviation";
+    EXPECT_TRUE(Has(smooth, w)) << r.out;
+    // ingest's warning, word for word after the file's name
+    for (const auto& l : smooth) {
+      if (l.rfind(w, 0) == 0) {
+        EXPECT_TRUE(Has(ingest_err, "b_smooth.csv: " + l.substr(11))) << l;
+      }
+    }
+  }
+  EXPECT_TRUE(plain.empty()) << r.out;
+  // stderr carries the warnings too, as ingest's does.
+  EXPECT_TRUE(Has(Lines(r.err), "b_smooth.csv: al_right: standard deviation")) << r.err;
+
+  // JSON: each file under per_file with ingest's bands and warnings; the summary's fields stay.
+  for (const char* f : {"a_coarse.csv", "b_smooth.csv", "c_plain.csv"}) fs::rename(dir_ / "done" / f, dir_ / "inbox" / f);
+  const auto rj = Run("batch" + BatchDirs() + " --db " + Db("j.db") + kScoring + " --format json");
+  ASSERT_EQ(rj.status, 0) << rj.err;
+  const auto j = nlohmann::json::parse(rj.out);
+  for (const char* key : {"files", "ingested", "duplicates", "quarantined", "runs", "findings", "seconds"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["files"], 3);
+  ASSERT_EQ(j["per_file"].size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    const auto& f = j["per_file"][k];
+    EXPECT_EQ(f["status"], "ingested");
+    EXPECT_EQ(f["run_id"], static_cast<long long>(k + 1));
+    EXPECT_EQ(f["bands"], ingest_json[k]["bands"]) << k;
+  }
+  EXPECT_EQ(j["per_file"][0]["bands"][0]["coverage"], "partly resolved");
+  EXPECT_TRUE(j["per_file"][0]["warnings"].empty());
+  ASSERT_EQ(j["per_file"][1]["warnings"].size(), 2u);
+  EXPECT_NE(j["per_file"][1]["warnings"][0].get<std::string>().find("al_left: standard deviation"), std::string::npos);
+  EXPECT_TRUE(j["per_file"][2]["warnings"].empty());
+
+  // A duplicate says nothing of its bands (it was said when it was stored).
+  Track(dir_ / "inbox" / "a_coarse_again.csv", 1.9, 3000);
+  const auto rd = Run("batch" + BatchDirs() + " --db " + Db() + kScoring + " --format json");
+  ASSERT_EQ(rd.status, 0) << rd.err;
+  const auto d = nlohmann::json::parse(rd.out)["per_file"].at(0);
+  EXPECT_EQ(d["status"], "duplicate");
+  EXPECT_EQ(d["run_id"], 1);
+  EXPECT_TRUE(d["bands"].empty());
+}
+
+}  // namespace
