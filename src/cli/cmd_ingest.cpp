@@ -59,10 +59,9 @@ int RunIngest(const std::vector<std::string>& args, Context& ctx) {
   pos.add("files", -1);
   auto vm = ParseArgs(spec, args, opts, &pos, ctx);
   const auto format = CheckFormat(vm["format"].as<std::string>(), {"table", "json"});
-  // Without --profile/--profile-file each file's profile is recognised from its header by the
-  // function batch uses (app::RecogniseProfile); a file that fits none is read as trackwave-csv,
-  // so that its error is the reader's own, and the profiles tried are named.
-  const bool recognise = !vm.count("profile") && !vm.count("profile-file");
+  // Without --profile/--profile-file each file's profile is recognised from its header
+  // (FileProfile: as batch, psd, filter and simulate --input do).
+  const bool recognise = RecognisesProfile(vm);
   const io::ReaderProfile given = ResolveProfile(vm);
   const auto files = vm["files"].as<std::vector<std::string>>();
   app::MetadataOverrides overrides;
@@ -81,16 +80,10 @@ int RunIngest(const std::vector<std::string>& args, Context& ctx) {
     const auto& file = files[k];
     ctx.Progress(fmt::format("[{}/{}] {}", k + 1, files.size(), file));
     nlohmann::json item{{"file", file}};
-    bool unrecognised = false;
+    FileProfile how{given};
     try {
-      io::ReaderProfile profile = given;
-      if (recognise) {
-        try {
-          profile = app::RecogniseProfile(file);
-        } catch (const InputError&) {
-          unrecognised = true;  // read as trackwave-csv below: its error says what is wrong
-        }
-      }
+      how = ProfileForFile(file, given, recognise);
+      const io::ReaderProfile& profile = how.profile;
       item["profile"] = profile.name;
       const auto outcome = app::IngestFile(db, file, profile, overrides);
       if (outcome.duplicate) {
@@ -126,10 +119,7 @@ int RunIngest(const std::vector<std::string>& args, Context& ctx) {
             range.Empty() ? fmt::format("resolves no wavelength (short end {:g} m, long end {:g} m: {})", range.min_m,
                                         range.max_m, range.source)
                           : fmt::format("resolves {:g}-{:g} m ({})", range.min_m, range.max_m, range.source);
-        // The profile is named when it was recognised as another than the default.
-        const std::string recognised = recognise && profile.name != given.name
-                                           ? fmt::format(" (profile {}, recognised from the header)", profile.name)
-                                           : "";
+        const std::string recognised = how.Named();  // when recognised as another than the default
         ctx.out << fmt::format("{}: ingested as run {}{}: {} rows, {} samples in {} segment(s), {:.2f}-{:.2f} m, "
                                "direction {}, {}\n",
                                file, id, recognised, rec.source_rows, rec.SampleCount(), rec.segments.size(),
@@ -148,11 +138,7 @@ int RunIngest(const std::vector<std::string>& args, Context& ctx) {
       if (!dynamic_cast<const InputError*>(&e) && !dynamic_cast<const NumericalError*>(&e)) throw;
       ++failures;
       ctx.ProgressDone();
-      std::string msg = e.what();
-      std::error_code ec;
-      if (unrecognised && std::filesystem::is_regular_file(file, ec))
-        msg += fmt::format(" (read as {}: the header fits none of the built-in profiles {}; give --profile NAME or "
-                           "--profile-file F)", given.name, fmt::join(BuiltinProfileNames(), ", "));
+      const std::string msg = how.Explain(file, e.what());
       item["status"] = "error";
       item["error"] = msg;
       ctx.err << "trackwave: error: " << msg << "\n";

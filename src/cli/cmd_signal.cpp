@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "common.hpp"
 #include "trackwave/app/psd.hpp"
@@ -24,7 +25,7 @@ void AddSourceOptions(po::options_description& opts) {
   opts.add_options()("file", po::value<std::string>(), "input file (read with the profile, not stored)")(
       "run", po::value<long long>(), "a stored run instead of a file")("db", po::value<std::string>(),
                                                                          "database holding --run");
-  AddProfileOptions(opts);
+  AddProfileOptions(opts, kRecognisedProfileText);
 }
 
 // Converts an SI channel value to its edge unit (mm for geometry).
@@ -54,7 +55,9 @@ int RunPsd(const std::vector<std::string>& args, Context& ctx) {
   if (!(seg_m > 0 && seg_m <= 1e6)) throw UsageError(fmt::format("--segment-m {}: expected 0 < length <= 1000000 m", seg_m));
   if (vm.count("store") && !vm.count("run")) throw UsageError("--store needs --run ID --db DB");
   std::string label;
-  TrackRecord rec = LoadRecordFromArgs(vm, &label);
+  std::optional<FileProfile> how;  // a file's reader profile
+  if (!vm.count("run")) how.emplace();
+  TrackRecord rec = LoadRecordFromArgs(vm, &label, how ? &*how : nullptr);
   if (!rec.Has(ch)) throw InputError(fmt::format("{}: has no channel {}", label, Info(ch).name));
   std::size_t longest = 0;
   for (const auto& s : rec.segments) longest = std::max(longest, s.size());
@@ -72,8 +75,8 @@ int RunPsd(const std::vector<std::string>& args, Context& ctx) {
   }
   const std::size_t n = static_cast<std::size_t>(p.segment_samples);
   const double dx = p.spacing_m;
-  ctx.Info(fmt::format("{}: {} Welch windows of {} samples ({:g} m), {} skipped for masked samples", label,
-                       p.windows_used, n, n * dx, p.windows_skipped));
+  ctx.Info(fmt::format("{}{}: {} Welch windows of {} samples ({:g} m), {} skipped for masked samples", label,
+                       how ? how->Named() : "", p.windows_used, n, n * dx, p.windows_skipped));
   if (vm.count("store")) {
     store::Database db(vm["db"].as<std::string>(), store::OpenMode::kExisting);
     app::StorePsds(db, vm["run"].as<long long>(), {p});
@@ -87,7 +90,8 @@ int RunPsd(const std::vector<std::string>& args, Context& ctx) {
       ctx.out << fmt::format("{:.15g},{:.15g},{:.15g}\n", p.frequency_cpm[k], 1.0 / p.frequency_cpm[k],
                              p.density[k] / (unit * unit));
   } else {
-    nlohmann::json j{{"source", label}, {"channel", Info(ch).name}, {"spacing_m", dx}, {"segment_samples", n},
+    nlohmann::json j{{"source", label}, {"profile", how ? nlohmann::json(how->profile.name) : nlohmann::json(nullptr)},
+                     {"channel", Info(ch).name}, {"spacing_m", dx}, {"segment_samples", n},
                      {"overlap_samples", p.overlap_samples}, {"windows", p.windows_used},
                      {"windows_skipped", p.windows_skipped}};
     nlohmann::json rows = nlohmann::json::array();
@@ -128,7 +132,9 @@ int RunFilter(const std::vector<std::string>& args, Context& ctx) {
   const int order = vm["order"].as<int>();
   if (order < 1 || order > 16) throw UsageError(fmt::format("--order {}: expected 1 to 16", order));
   std::string label;
-  TrackRecord rec = LoadRecordFromArgs(vm, &label);
+  std::optional<FileProfile> how;  // a file's reader profile
+  if (!vm.count("run")) how.emplace();
+  TrackRecord rec = LoadRecordFromArgs(vm, &label, how ? &*how : nullptr);
   if (!rec.Has(ch)) throw InputError(fmt::format("{}: has no channel {}", label, Info(ch).name));
   const std::string out_path = vm["out"].as<std::string>();
   OutputFile file(out_path);
@@ -162,11 +168,13 @@ int RunFilter(const std::vector<std::string>& args, Context& ctx) {
   file.Commit();
   const double rms = count ? std::sqrt(sum2 / static_cast<double>(count)) : NAN;
   if (format == "table") {
-    ctx.out << fmt::format("{} {} {}: rms {:.3f} {}, peak {:.3f} {} at {:.2f} m; {} samples written to {}\n", label,
-                           Info(ch).name, band.Label(), ToEdge(ch, rms), Info(ch).edge_unit, ToEdge(ch, peak),
+    ctx.out << fmt::format("{}{} {} {}: rms {:.3f} {}, peak {:.3f} {} at {:.2f} m; {} samples written to {}\n", label,
+                           how ? how->Named() : "", Info(ch).name, band.Label(), ToEdge(ch, rms), Info(ch).edge_unit, ToEdge(ch, peak),
                            Info(ch).edge_unit, peak_at, count, out_path);
   } else {
-    ctx.out << nlohmann::json{{"source", label}, {"channel", Info(ch).name}, {"band", band.name},
+    ctx.out << nlohmann::json{{"source", label},
+                              {"profile", how ? nlohmann::json(how->profile.name) : nlohmann::json(nullptr)},
+                              {"channel", Info(ch).name}, {"band", band.name},
                               {"min_wavelength_m", band.min_wavelength_m}, {"max_wavelength_m", band.max_wavelength_m},
                               {"order", order}, {"filter_response", dsp::ToString(band.response)}, {"rms_" + unit, ToEdge(ch, rms)}, {"peak_" + unit, ToEdge(ch, peak)},
                               {"peak_chainage_m", peak_at}, {"samples", count}, {"out", out_path}}

@@ -311,7 +311,8 @@ int RunSimulate(const std::vector<std::string>& args, Context& ctx) {
       "WAVELENGTH_M:AMPLITUDE_MM:WAVES on both rails; AMPLITUDE_MM is the semi-amplitude (peak, not peak to peak); "
       "the leading wheelset starts 5 m before the sine")(
       "direction", po::value<std::string>()->default_value("vertical"), "of the sine: vertical (both rails' level) or lateral (alignment)")(
-      "input", po::value<std::string>(), "measured irregularity file (read with --profile / --profile-file)")(
+      "input", po::value<std::string>(),
+      "measured irregularity file (read with --profile / --profile-file, else the profile its header fits)")(
       "run", po::value<long long>(), "stored run id (with --db)")("db", po::value<std::string>(), "database (with --run)")(
       "response-band", po::value<std::string>(),
       "measured input: band MIN:MAX [m] of the model input, every output (default: the run's range within 1.5-200 m; the wheel-rail outputs from 3 m)")(
@@ -322,7 +323,7 @@ int RunSimulate(const std::vector<std::string>& args, Context& ctx) {
       "record-every-ms", po::value<double>()->default_value(5.0),
       "--out: one CSV row every this many ms (the summary's maxima use every time step)")(
       "format", po::value<std::string>()->default_value("table"), "summary: table or json");
-  AddProfileOptions(opts);
+  AddProfileOptions(opts, kRecognisedProfileText);
   RefuseRemovedSimulateOptions(args);
   auto vm = ParseArgs(spec, args, opts, nullptr, ctx);
   const auto format = CheckFormat(vm["format"].as<std::string>(), {"table", "json"});
@@ -374,10 +375,13 @@ int RunSimulate(const std::vector<std::string>& args, Context& ctx) {
     // A measured run: prepared by response::PrepareInput, each segment on its own.
     std::optional<TrackRecord> record;
     nlohmann::json input;
+    std::string named;  // the file's profile, when recognised from its header
     if (is_file) {
       const auto path = vm["input"].as<std::string>();
-      record = io::ReadRecordFile(path, reader_profile);
-      input = {{"type", "file"}, {"file", path}, {"reader_profile", reader_profile.name}};
+      FileProfile how;
+      record = ReadRecordRecognised(path, reader_profile, RecognisesProfile(vm), &how);
+      named = how.Named();
+      input = {{"type", "file"}, {"file", path}, {"reader_profile", how.profile.name}};
     } else {
       store::Database db(vm["db"].as<std::string>(), store::OpenMode::kReadOnly);
       const long long id = vm["run"].as<long long>();
@@ -437,7 +441,7 @@ int RunSimulate(const std::vector<std::string>& args, Context& ctx) {
       ctx.out << fmt::format("{} at {:g} km/h on {} track over {} ({:g}-{:g} m band, wheel-rail outputs {:g}-{:g} m, "
                              "travel {}; excluded: lead-in and lead-out {:g} m, {:.0f} m after the lead-in for the {} "
                              "to build up): status {}\n",
-                             vehicle.params.name, speed_kmh, track_label, source, m.band.min_wavelength_m,
+                             vehicle.params.name, speed_kmh, track_label, source + named, m.band.min_wavelength_m,
                              m.band.max_wavelength_m, m.wheel_band.min_wavelength_m, m.wheel_band.max_wavelength_m,
                              ToString(m.travel), m.segments.front().lead_in_m,
                              m.segments.front().settle_m, m.settling.mode, ToString(status));

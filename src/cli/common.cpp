@@ -2,6 +2,7 @@
 #include "common.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -9,6 +10,7 @@
 #include <filesystem>
 #include <unistd.h>
 
+#include "trackwave/app/formats.hpp"
 #include "trackwave/core/error.hpp"
 #include "trackwave/io/builtin_profiles.hpp"
 #include "trackwave/io/reader.hpp"
@@ -86,7 +88,43 @@ Channel ParseChannelOption(const std::string& name) {
   return *c;
 }
 
-TrackRecord LoadRecordFromArgs(const po::variables_map& vm, std::string* label) {
+std::string FileProfile::Named() const {
+  return recognised ? fmt::format(" (profile {}, recognised from the header)", profile.name) : "";
+}
+
+std::string FileProfile::Explain(const std::string& path, const std::string& message) const {
+  std::error_code ec;
+  if (!unrecognised || !std::filesystem::is_regular_file(path, ec)) return message;
+  return message + fmt::format(" (read as {}: the header fits none of the built-in profiles {}; give --profile NAME "
+                               "or --profile-file F)", profile.name, fmt::join(BuiltinProfileNames(), ", "));
+}
+
+bool RecognisesProfile(const po::variables_map& vm) { return !vm.count("profile") && !vm.count("profile-file"); }
+
+FileProfile ProfileForFile(const std::string& path, const io::ReaderProfile& given, bool recognise) {
+  FileProfile out{given};
+  if (!recognise) return out;
+  try {
+    out.profile = app::RecogniseProfile(path);
+    out.recognised = out.profile.name != given.name;
+  } catch (const InputError&) {
+    out.unrecognised = true;  // read with `given`: its error says what is wrong
+  }
+  return out;
+}
+
+TrackRecord ReadRecordRecognised(const std::string& path, const io::ReaderProfile& given, bool recognise,
+                                 FileProfile* how) {
+  const FileProfile p = ProfileForFile(path, given, recognise);
+  if (how) *how = p;
+  try {
+    return io::ReadRecordFile(path, p.profile);
+  } catch (const InputError& e) {
+    throw InputError(p.Explain(path, e.what()));
+  }
+}
+
+TrackRecord LoadRecordFromArgs(const po::variables_map& vm, std::string* label, FileProfile* profile) {
   if (vm.count("run")) {
     if (!vm.count("db")) throw UsageError("--run needs --db");
     if (vm.count("file")) throw UsageError("give a FILE or --run, not both");
@@ -99,7 +137,7 @@ TrackRecord LoadRecordFromArgs(const po::variables_map& vm, std::string* label) 
   if (!vm.count("file")) throw UsageError("give a FILE or --run ID --db DB");
   const auto path = vm["file"].as<std::string>();
   if (label) *label = path;
-  return io::ReadRecordFile(path, ResolveProfile(vm));
+  return ReadRecordRecognised(path, ResolveProfile(vm), RecognisesProfile(vm), profile);
 }
 
 OutputFile::OutputFile(std::string path) : path_(std::move(path)) {

@@ -103,8 +103,32 @@ io::ReaderProfile BuiltinProfileOption(const std::string& name, const char* opti
 /// The names of the built-in profiles.
 std::vector<std::string> BuiltinProfileNames();
 
-/// A record from a file (with the profile options) or from --run ID in --db.
-TrackRecord LoadRecordFromArgs(const po::variables_map& vm, std::string* label);
+/// How a file's reader profile was chosen: given (--profile / --profile-file), or, without
+/// either, recognised from the file's header against the built-in profiles by the function
+/// ingest and batch use (app::RecogniseProfile); a file that fits none is read with the
+/// default (trackwave-csv), so that its error is the reader's own.
+struct FileProfile {
+  io::ReaderProfile profile;
+  bool recognised = false;    ///< from the header, and another than the default
+  bool unrecognised = false;  ///< no built-in profile fits the header: read with the default
+  /// " (profile NAME, recognised from the header)" when recognised; else "".
+  std::string Named() const;
+  /// `message` (an error reading the file) with, when no profile fitted, the profiles tried.
+  std::string Explain(const std::string& path, const std::string& message) const;
+};
+/// True when neither --profile nor --profile-file is given: each file's profile is recognised.
+bool RecognisesProfile(const po::variables_map& vm);
+/// The profile for `path`: `given` (ResolveProfile) unless `recognise`.
+FileProfile ProfileForFile(const std::string& path, const io::ReaderProfile& given, bool recognise);
+/// Reads `path` with its FileProfile (errors Explain()ed); `how` receives it.
+TrackRecord ReadRecordRecognised(const std::string& path, const io::ReaderProfile& given, bool recognise,
+                                 FileProfile* how = nullptr);
+/// AddProfileOptions' default text for a command that recognises the profile.
+inline constexpr const char* kRecognisedProfileText = "recognised from the file's header, as ingest does";
+
+/// A record from a file (with the profile options, recognised from the header without them)
+/// or from --run ID in --db. `profile`: how the file's profile was chosen (untouched for a run).
+TrackRecord LoadRecordFromArgs(const po::variables_map& vm, std::string* label, FileProfile* profile = nullptr);
 
 Channel ParseChannelOption(const std::string& name);
 
