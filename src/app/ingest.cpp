@@ -19,10 +19,10 @@ namespace trackwave::app {
 
 namespace {
 
-double MetaNumber(const TrackRecord& r, const char* key) {
+// A metadata value that must be a number of metres when present (analyze reads it as one).
+void RequireMetaNumber(const TrackRecord& r, const char* key) {
   auto it = r.metadata.find(key);
-  if (it == r.metadata.end()) return 0.0;
-  if (const auto v = ParseReal(it->second)) return *v;
+  if (it == r.metadata.end() || ParseReal(it->second)) return;
   throw InputError(fmt::format("metadata {} = \"{}\": expected a number of metres", key, it->second));
 }
 
@@ -157,12 +157,11 @@ PreparedRun PrepareRun(const std::string& path, const io::ReaderProfile& profile
                                    path, it->second));
     }
   }
-  double longest = 0;
-  for (const auto& s : rec.segments) longest = std::max(longest, s.end_chainage_m() - s.start_chainage_m);
-  // Nyquist at the spacing the file was recorded at, not at the grid it was resampled to.
-  const double spacing = rec.source_spacing_m > 0 ? rec.source_spacing_m : rec.segments.front().spacing_m;
-  out.resolvable = dsp::ResolvableRange(spacing, longest, MetaNumber(rec, "wavelength_min_m"),
-                                        MetaNumber(rec, "wavelength_max_m"));
+  // What the run resolves, as analyze judges it (scoring::RunResolvableRange: the spacing the
+  // file was recorded at, the longest segment, the measuring system's declared range).
+  RequireMetaNumber(rec, "wavelength_min_m");
+  RequireMetaNumber(rec, "wavelength_max_m");
+  out.resolvable = scoring::RunResolvableRange(rec);
   out.bands = ResolvedBands(out.resolvable, rec);
   std::error_code ec;
   const auto bytes = std::filesystem::file_size(path, ec);

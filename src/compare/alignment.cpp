@@ -496,6 +496,7 @@ TrackRecord ApplyCorrection(const TrackRecord& record, const ChainageCorrection&
   out.travel_direction = record.travel_direction;
   out.repairs = record.repairs;
   out.source_rows = record.source_rows;
+  out.source_spacing_m = record.source_spacing_m;
   for (const auto& seg : record.segments) {
     Segment s;
     s.spacing_m = seg.spacing_m;

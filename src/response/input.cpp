@@ -57,7 +57,8 @@ dsp::Band DefaultResponseBand(const TrackRecord& record) {
   if (record.segments.empty()) throw InputError("the run has no segments");
   double longest = 0;
   for (const auto& s : record.segments) longest = std::max(longest, s.end_chainage_m() - s.start_chainage_m);
-  const double spacing = record.segments.front().spacing_m;
+  // The spacing the file was recorded at (TrackRecord::source_spacing_m), not its grid's.
+  const double spacing = record.source_spacing_m > 0 ? record.source_spacing_m : record.segments.front().spacing_m;
   const double lo = std::max({kDefaultMinWavelengthM, 2 * spacing, MetadataNumber(record, "wavelength_min_m", 0)});
   const double hi = std::min({kDefaultMaxWavelengthM, longest, MetadataNumber(record, "wavelength_max_m", 1e300)});
   if (!(hi > lo))

@@ -90,8 +90,10 @@ dsp::WavelengthRange RunResolvableRange(const TrackRecord& record) {
     if (it == record.metadata.end()) return 0.0;
     return ParseReal(it->second).value_or(0.0);  // ingest refuses a value that is not a number
   };
-  return dsp::ResolvableRange(record.segments.front().spacing_m, longest, meta("wavelength_min_m"),
-                              meta("wavelength_max_m"));
+  // Nyquist at the spacing the file was recorded at (restored for a stored run), not at the
+  // grid it was resampled to: a 1 m file on a 0.25 m grid resolves from 2 m, not 0.5 m.
+  const double spacing = record.source_spacing_m > 0 ? record.source_spacing_m : record.segments.front().spacing_m;
+  return dsp::ResolvableRange(spacing, longest, meta("wavelength_min_m"), meta("wavelength_max_m"));
 }
 
 double FilterSettlingLength(const dsp::Band& band, int order) {
@@ -192,8 +194,9 @@ AnalysisResult AnalyzeRecord(const TrackRecord& record, const ThresholdTable& th
     if (table_scoring) section_row[k] = &thresholds.ForSpeed(*v);
   }
 
-  // What the run resolves, from the record itself (its spacing, its longest segment and the
-  // measuring system's declared range in the metadata), so a stored run is judged as it was read.
+  // What the run resolves, from the record itself (the spacing it was recorded at, its longest
+  // segment and the measuring system's declared range in the metadata), as ingest judged it.
+  // A band reaching below the grid's own Nyquist wavelength cannot be filtered at all.
   const double spacing = record.segments.front().spacing_m;
   const dsp::WavelengthRange resolvable = RunResolvableRange(record);
 

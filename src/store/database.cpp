@@ -23,6 +23,7 @@
 
 #include "trackwave/core/error.hpp"
 #include "trackwave/core/memory.hpp"
+#include "trackwave/core/numbers.hpp"
 #include "trackwave/core/units.hpp"
 #include "trackwave/core/version.hpp"
 #include "sqlite_error.hpp"
@@ -330,13 +331,20 @@ TrackRecord Database::LoadRecord(long long run_id) const {
 TrackRecord Database::LoadRecordUnguarded(long long run_id) const {
   TrackRecord rec;
   {
-    SQLite::Statement q(*db_, "SELECT metadata_json, travel_direction, source_rows FROM runs WHERE id = ?");
+    SQLite::Statement q(*db_, "SELECT metadata_json, travel_direction, source_rows, resolvable_min_wavelength_m "
+                              "FROM runs WHERE id = ?");
     q.bind(1, static_cast<int64_t>(run_id));
     if (!q.executeStep()) throw InputError(fmt::format("{}: no run with id {}", path_, run_id));
     rec.metadata = detail::ParseJsonStringMap({path_, "runs", run_id, "metadata_json"}, q.getColumn(0).getString());
     rec.travel_direction = q.getColumn(1).getString() == "decreasing" ? TravelDirection::kDecreasing
                                                                         : TravelDirection::kIncreasing;
     rec.source_rows = q.getColumn(2).getInt64();
+    // Ingest stored max(2 x the spacing the file was recorded at, the system's wavelength_min_m):
+    // the source spacing is half of it unless the system's minimum set it (then it is not known,
+    // and does not change what the run resolves: 0, the segments').
+    const double stored_min = q.getColumn(3).getDouble();
+    const auto system_min = rec.metadata.count("wavelength_min_m") ? ParseReal(rec.metadata["wavelength_min_m"]) : std::nullopt;
+    if (stored_min > 0 && !(system_min && *system_min >= stored_min)) rec.source_spacing_m = stored_min / 2;
   }
   {
     SQLite::Statement q(*db_, "SELECT kind, count, detail FROM repairs WHERE run_id = ? ORDER BY seq");

@@ -165,4 +165,126 @@ TEST_F(InputMessages, BatchSaysPerFileWhatIngestSays) {
   EXPECT_TRUE(d["bands"].empty());
 }
 
+TEST_F(InputMessages, PsdFilterAndSimulateRecogniseTheProfileAsIngestDoes) {
+  const std::string gbk = "sample_data/line_a_down_cn_gbk.csv";  // cn-inspection-gbk, GBK text
+  const std::string named = "(profile cn-inspection-gbk, recognised from the header)";
+  // psd: the same spectrum as with the profile given; named on stderr and in the JSON.
+  auto r = Run("psd " + gbk + " --channel ll_left --format json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto given = Run("psd " + gbk + " --channel ll_left --format json --profile cn-inspection-gbk");
+  ASSERT_EQ(given.status, 0) << given.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["profile"], "cn-inspection-gbk");
+  EXPECT_EQ(j["psd"], nlohmann::json::parse(given.out)["psd"]);
+  EXPECT_NE(r.err.find(gbk + " " + named + ": "), std::string::npos) << r.err;
+  EXPECT_EQ(given.err.find("recognised"), std::string::npos) << given.err;  // given: not "recognised"
+  // The canonical file reads as before, and says nothing of a profile.
+  r = Run("psd sample_data/line_a_up.csv --channel ll_left --format json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["profile"], "trackwave-csv");
+  EXPECT_EQ(r.err.find("recognised"), std::string::npos) << r.err;
+
+  // filter: the same output file; named on the summary line and in the JSON.
+  const auto out1 = (dir_ / "f1.csv").string(), out2 = (dir_ / "f2.csv").string();
+  r = Run("filter " + gbk + " --channel al_left --band D3 --out " + out1);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out.rfind(gbk + " " + named + " al_left D3", 0), 0u) << r.out;
+  given = Run("filter " + gbk + " --channel al_left --band D3 --profile cn-inspection-gbk --format json --out " + out2);
+  ASSERT_EQ(given.status, 0) << given.err;
+  EXPECT_EQ(nlohmann::json::parse(given.out)["profile"], "cn-inspection-gbk");
+  EXPECT_EQ(trackwave::testing::SlurpFile(out1), trackwave::testing::SlurpFile(out2));
+
+  // simulate --input: 1.5 km of the same file.
+  const auto part = dir_ / "gbk_part.csv";
+  {
+    std::ifstream in(fs::path(TRACKWAVE_SOURCE_DIR) / gbk, std::ios::binary);
+    std::ofstream o(part, std::ios::binary);
+    std::string line;
+    for (int k = 0; k < 6006 && std::getline(in, line); ++k) o << line << "\n";
+  }
+  const std::string sim = "simulate --vehicle sample_data/vehicles/crh380.toml --speed 300 --track rigid --input " +
+                          part.string();
+  r = Run(sim);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find(" over " + part.string() + " " + named + " ("), std::string::npos) << r.out;
+  r = Run(sim + " --format json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["input"]["reader_profile"], "cn-inspection-gbk");
+
+  // A file no profile fits: the reader's own error, and the profiles tried.
+  const auto odd = dir_ / "odd.csv";
+  std::ofstream(odd) << "x;y\n1;2\n";
+  for (const std::string& cmd : {"psd " + odd.string() + " --channel ll_left",
+                                "filter " + odd.string() + " --channel ll_left --band D1 --out " + out1,
+                                "simulate --vehicle sample_data/vehicles/crh380.toml --speed 300 --input " + odd.string()}) {
+    r = Run(cmd);
+    EXPECT_EQ(r.status, 1) << cmd;
+    EXPECT_NE(r.err.find("(read as trackwave-csv: the header fits none of the built-in profiles"), std::string::npos)
+        << cmd << ": " << r.err;
+  }
+  for (const char* cmd : {"psd", "filter", "simulate"}) {
+    std::istringstream help(Run(std::string(cmd) + " --help").out);  // the help wraps: words only
+    std::string words, w;
+    while (help >> w) words += w + " ";
+    EXPECT_NE(words.find("(default recognised from the file's header, as ingest does)"), std::string::npos) << cmd;
+  }
+}
+
+// Whether every D1 statistic of the stored analysis of run 1 is n/a (null).
+int CountD1(const nlohmann::json& sections, bool null_std) {
+  int n = 0;
+  for (const auto& sec : sections["sections"])
+    for (const auto& st : sec["statistics"])
+      if (st["band"] == "D1") n += st["std_mm"].is_null() == null_std;
+  return n;
+}
+
+TEST_F(InputMessages, AnalyzeJudgesAResampledRunByTheSpacingItWasRecordedAt) {
+  // 5 m rows resampled to 0.25 m resolve from 10 m: D1 (3-25 m) is 43 % inside, not resolved;
+  // judged on the 0.25 m grid it would be resolved from 0.5 m and scored.
+  const auto profile = dir_ / "coarse.toml";
+  std::ofstream(profile) << "name = \"coarse-5m\"\ncanonical_columns = true\n[text]\nencoding = \"utf-8\"\n"
+                            "delimiter = \",\"\ncomment_prefix = \"#\"\n[chainage]\nformat = \"m\"\ncolumn = "
+                            "\"chainage_m\"\n[repair]\nspacing_m = 0.25\nmax_gap_m = 12.0\nlateral_frame = \"track\"\n";
+  const auto coarse = Track(dir_ / "coarse5.csv", 5.0, 3000);
+  const auto medium = Track(dir_ / "coarse19.csv", 1.9, 3000);  // D1 partly resolved (from 3.8 m)
+  auto r = Run("ingest " + coarse.string() + " --profile-file " + profile.string() + " --db " + Db());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("resolves 10-3000 m (sampling and record length)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("  bands: D1 (3-25 m) not resolved\n"), std::string::npos) << r.out;
+  r = Run("ingest " + medium.string() + " --db " + Db());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("  bands: D1 (3-25 m) partly resolved\n"), std::string::npos) << r.out;
+
+  for (const char* aligned : {"", " --align"}) {
+    if (*aligned) {
+      // The second run aligned onto the first (same line and track): analysed on aligned
+      // chainage, where the record is resampled again, and still judged by its 1.9 m.
+      r = Run("align --db " + Db() + " --run 2 --reference 1");
+      ASSERT_EQ(r.status, 0) << r.err;
+    }
+    r = Run("analyze --db " + Db() + " --all" + kScoring + " --format json");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto runs = nlohmann::json::parse(r.out)["runs"];
+    ASSERT_EQ(runs.size(), 2u);
+    auto warned = [&](int k, const std::string& what) {
+      for (const auto& w : runs[k]["warnings"])
+        if (w.get<std::string>().find(what) != std::string::npos) return true;
+      return false;
+    };
+    EXPECT_TRUE(warned(0, "D1 (3-25 m) not available: the run resolves 10-3000 m")) << runs[0]["warnings"] << aligned;
+    EXPECT_TRUE(warned(1, "D1 (3-25 m) partly resolved: the run resolves 3.8-")) << runs[1]["warnings"] << aligned;
+    // Stored: run 1's D1 statistics are n/a, run 2's are there.
+    r = Run("sections --db " + Db() + " --run 1 --format json");
+    ASSERT_EQ(r.status, 0) << r.err;
+    auto j = nlohmann::json::parse(r.out);
+    EXPECT_GT(CountD1(j, true), 0);
+    EXPECT_EQ(CountD1(j, false), 0);
+    r = Run("sections --db " + Db() + " --run 2 --format json");
+    ASSERT_EQ(r.status, 0) << r.err;
+    j = nlohmann::json::parse(r.out);
+    EXPECT_GT(CountD1(j, false), 10 * CountD1(j, true));  // n/a only where a section has no data
+  }
+}
+
 }  // namespace

@@ -41,8 +41,10 @@ struct TrackRecord {
   std::vector<Repair> repairs;
   long long source_rows = 0;
   /// The spacing the source rows were recorded at: the coarsest segment's median step before
-  /// resampling (0: not known, e.g. a record read back from a database; take the segments').
-  /// A record resampled to a finer grid resolves no shorter waves than this allows.
+  /// resampling (0: not known; take the segments'). A record read back from a database has it
+  /// from runs.resolvable_min_wavelength_m (store::Database::LoadRecord) unless the measuring
+  /// system's minimum wavelength set that. A record resampled to a finer grid resolves no
+  /// shorter waves than this allows (scoring::RunResolvableRange).
   double source_spacing_m = 0;
 
   bool Has(Channel c) const {

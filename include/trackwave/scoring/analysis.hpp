@@ -96,8 +96,10 @@ struct AnalysisResult {
 /// peak. Order 4: 1.92 lambda_max (D1 48 m, D2 134 m, D3 288 m for 150 m, 384 m for 200 m).
 double FilterSettlingLength(const dsp::Band& band, int order = 4);
 
-/// What a record resolves: dsp::ResolvableRange of its spacing, its longest segment and the
-/// measuring system's range in its metadata (wavelength_min_m, wavelength_max_m).
+/// What a record resolves: dsp::ResolvableRange of the spacing it was recorded at
+/// (TrackRecord::source_spacing_m, else its segments'), its longest segment and the measuring
+/// system's range in its metadata (wavelength_min_m, wavelength_max_m). Ingest stores this as
+/// runs.resolvable_min/max_wavelength_m.
 dsp::WavelengthRange RunResolvableRange(const TrackRecord& record);
 
 /// The share of a band's wavelengths, on a logarithmic (octave) scale, that lie inside `range`:
