@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "trackwave/core/error.hpp"
@@ -59,19 +60,38 @@ Moments FiniteMoments(const std::vector<double>& v) {
   while (i < size && !std::isfinite(x[i])) ++i;
   if (i == size) return {};
   const double shift = x[i];
+  // The four accumulators as one vector of four lanes (GCC's vector extension, SSE or AVX as
+  // the target has): value k of each block of four goes to lane k, as a scalar loop over four
+  // accumulators would add it, so the sums are those of that loop to the last bit.
+  using Lanes = double __attribute__((vector_size(32)));
+  using Mask = long long __attribute__((vector_size(32)));
   constexpr int kLanes = 4;
-  double n[kLanes] = {}, s1[kLanes] = {}, s2[kLanes] = {};
-  auto add = [&](int k, double value) {
-    const double d = value - shift;
-    const bool ok = d - d == 0;  // finite
+  const Lanes shift4 = {shift, shift, shift, shift}, one4 = {1.0, 1.0, 1.0, 1.0};
+  Lanes n4 = {}, s14 = {}, s24 = {};
+  for (; i + kLanes <= size; i += kLanes) {
+    Lanes block;
+    std::memcpy(&block, x + i, sizeof block);
+    const Lanes d = block - shift4;
+    const Mask finite = (d - d) == Lanes{};  // NaN and infinities give NaN: lane false
+    const Lanes y = reinterpret_cast<Lanes>(reinterpret_cast<Mask>(d) & finite);
+    n4 += reinterpret_cast<Lanes>(reinterpret_cast<Mask>(one4) & finite);
+    s14 += y;
+    s24 += y * y;
+  }
+  double n[kLanes], s1[kLanes], s2[kLanes];
+  for (int k = 0; k < kLanes; ++k) {
+    n[k] = n4[k];
+    s1[k] = s14[k];
+    s2[k] = s24[k];
+  }
+  for (int k = 0; i < size; ++i, ++k) {
+    const double d = x[i] - shift;
+    const bool ok = d - d == 0;
     const double y = ok ? d : 0.0;
     n[k] += ok ? 1.0 : 0.0;
     s1[k] += y;
     s2[k] += y * y;
-  };
-  for (; i + kLanes <= size; i += kLanes)
-    for (int k = 0; k < kLanes; ++k) add(k, x[i + static_cast<std::size_t>(k)]);
-  for (int k = 0; i < size; ++i, ++k) add(k, x[i]);
+  }
   Moments m;
   for (int k = 0; k < kLanes; ++k) {
     m.count += n[k];

@@ -138,6 +138,7 @@ Database::Database(const std::string& path, OpenMode mode) : path_(path) {
 }
 
 Database::~Database() {
+  section_stats_block_.reset();  // statements before their connection
   db_.reset();
   trace::Mark("database closed");
 }
@@ -536,13 +537,14 @@ void Database::AddSectionStats(long long analysis_id, const std::vector<scoring:
       for (std::size_t r = 0; r < rows; ++r) sql += r == 0 ? "(?,?,?,?,?,?,?,?,?,?,?,?,?)" : ",(?,?,?,?,?,?,?,?,?,?,?,?,?)";
       return sql;
     };
-    std::optional<SQLite::Statement> full, rest;
+    std::optional<SQLite::Statement> rest;
     std::map<Channel, std::string> channel_names;
     for (std::size_t first = 0; first < stats.size(); first += kRowsPerInsert) {
       const std::size_t rows = std::min(kRowsPerInsert, stats.size() - first);
-      auto& slot = rows == kRowsPerInsert ? full : rest;
-      if (!slot) slot.emplace(*db_, insert_sql(rows));
-      SQLite::Statement& st = *slot;
+      if (rows == kRowsPerInsert && !section_stats_block_)
+        section_stats_block_ = std::make_unique<SQLite::Statement>(*db_, insert_sql(rows));
+      if (rows < kRowsPerInsert) rest.emplace(*db_, insert_sql(rows));
+      SQLite::Statement& st = rows == kRowsPerInsert ? *section_stats_block_ : *rest;
       for (std::size_t r = 0; r < rows; ++r) {
         const auto& s = stats[first + r];
         const int b = static_cast<int>(r) * kColumns;
@@ -566,7 +568,16 @@ void Database::AddSectionStats(long long analysis_id, const std::vector<scoring:
       st.exec();
       st.reset();
     }
+    // Its text bindings point into this call's strings: none is kept past it.
+    if (section_stats_block_) section_stats_block_->clearBindings();
   } catch (const SQLite::Exception& e) {
+    if (section_stats_block_) {
+      section_stats_block_->tryReset();  // ready for the next call, whatever failed
+      try {
+        section_stats_block_->clearBindings();
+      } catch (const SQLite::Exception&) {  // the error reported is the one above
+      }
+    }
     ThrowStorageError(path_, fmt::format("storing the section statistics of analysis {}", analysis_id), e);
   }
 }

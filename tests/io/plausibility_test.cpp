@@ -114,6 +114,24 @@ TEST(Plausibility, ValuesInMetresAreRefusedOrWarned) {
   EXPECT_TRUE(Read(Table(4000, 0.25, "ll_left_mm", [](int, double x) { return Wave(x); })).repairs.empty());
 }
 
+// The standard deviation skips missing samples and does not cancel on a channel far from zero:
+// a 1 mm wave in metres on a 60 mm cross level, every seventh sample missing, in a row count
+// that is no multiple of four (the moments add four samples at a time). The last row's is missing:
+// the lines quoted end at the last present one.
+TEST(Plausibility, TheFlatnessCheckCountsOnlyPresentSamplesAndKeepsItsPrecisionOffZero) {
+  int present = 0;
+  const auto text = Table(4001, 0.25, "ll_left_mm,cross_level_mm", [&](int i, double x) {
+    if (i % 7 == 3) return Wave(x) + ",";
+    ++present;
+    return Wave(x) + "," + fmt::format("{:.9f}", 60 + 0.001 * std::sin(2 * kPi * x / 110));
+  });
+  const auto msg = Refusal(text);
+  EXPECT_NE(msg.find(fmt::format("channel cross_level, lines 2-4001: standard deviation 0.00071 mm over {} samples",
+                                 present)),
+            std::string::npos)
+      << msg;
+}
+
 TEST(Plausibility, ADeadChannelIsRefusedButAShortFlatOneIsNotJudged) {
   const auto dead = Table(400, 0.25, "ll_left_mm,al_left_mm", [](int, double x) { return Wave(x) + ",0"; });
   EXPECT_NE(Refusal(dead).find("channel al_left, lines 2-401: standard deviation 0 mm"), std::string::npos);

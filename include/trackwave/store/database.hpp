@@ -17,6 +17,7 @@
 
 namespace SQLite {
 class Database;
+class Statement;
 }
 
 namespace trackwave::store {
@@ -289,6 +290,9 @@ class Database {
                                                     const std::optional<std::string>& line, int min_severity) const;
   std::string path_;
   std::unique_ptr<SQLite::Database> db_;
+  /// AddSectionStats' statement of a full block of rows, prepared once: the batch's writer calls
+  /// it once per channel. Declared after db_, so it is finalised before the connection closes.
+  std::unique_ptr<SQLite::Statement> section_stats_block_;
 };
 
 /// Current UTC time as ISO 8601 ("2026-12-13T17:31:05Z").
