@@ -262,7 +262,10 @@ class TableParser {
 
  private:
   bool IsComment(std::string_view line) const {
-    return !p_.comment_prefix.empty() && line.substr(0, p_.comment_prefix.size()) == p_.comment_prefix;
+    // The first byte first: asked of every row, and rows do not start with the prefix.
+    const std::string& prefix = p_.comment_prefix;
+    return !prefix.empty() && line.size() >= prefix.size() && line.front() == prefix.front() &&
+           line.compare(0, prefix.size(), prefix) == 0;
   }
 
   void ReadCommentMetadata(std::string_view line, std::map<std::string, std::string>& meta) const {
