@@ -262,7 +262,10 @@ class TableParser {
 
  private:
   bool IsComment(std::string_view line) const {
-    return !p_.comment_prefix.empty() && line.substr(0, p_.comment_prefix.size()) == p_.comment_prefix;
+    // The first byte first: asked of every row, and rows do not start with the prefix.
+    const std::string& prefix = p_.comment_prefix;
+    return !prefix.empty() && line.size() >= prefix.size() && line.front() == prefix.front() &&
+           line.compare(0, prefix.size(), prefix) == 0;
   }
 
   void ReadCommentMetadata(std::string_view line, std::map<std::string, std::string>& meta) const {
@@ -818,6 +821,9 @@ std::string ReadFileBytes(const std::string& path) {
 
 namespace {
 constexpr std::size_t kChunkBytes = 1u << 20;
+// Chunks queued for the parser lanes beyond one per lane: the reading thread (which also hashes
+// and appends the lanes' rows) then runs ahead instead of waiting for the oldest lane each time.
+constexpr std::size_t kLanesAhead = 2;
 
 // Owners of the C handles: released on every path, exceptions included.
 struct EvpMdCtxFree {
@@ -1064,7 +1070,7 @@ RawTable ParseFile(const std::string& path, const ReaderProfile& profile, unsign
       }
       parser.Lines(text, t);
     } else {
-      if (lanes.size() >= threads) merge_oldest();
+      if (lanes.size() >= threads + kLanesAhead) merge_oldest();
       const auto expected = static_cast<std::size_t>(static_cast<double>(lines) * 1.02) + 16;
       RawTable rows;
       if (!spare_rows.empty()) {
