@@ -821,9 +821,6 @@ std::string ReadFileBytes(const std::string& path) {
 
 namespace {
 constexpr std::size_t kChunkBytes = 1u << 20;
-// Chunks queued for the parser lanes beyond one per lane: the reading thread (which also hashes
-// and appends the lanes' rows) then runs ahead instead of waiting for the oldest lane each time.
-constexpr std::size_t kLanesAhead = 2;
 
 // Owners of the C handles: released on every path, exceptions included.
 struct EvpMdCtxFree {
@@ -1070,7 +1067,7 @@ RawTable ParseFile(const std::string& path, const ReaderProfile& profile, unsign
       }
       parser.Lines(text, t);
     } else {
-      if (lanes.size() >= threads + kLanesAhead) merge_oldest();
+      if (lanes.size() >= threads) merge_oldest();
       const auto expected = static_cast<std::size_t>(static_cast<double>(lines) * 1.02) + 16;
       RawTable rows;
       if (!spare_rows.empty()) {
