@@ -38,7 +38,8 @@ int RunSections(const std::vector<std::string>& args, Context& ctx) {
   if (!db.GetRun(run_id)) throw InputError(fmt::format("{}: no run with id {}", db.path(), run_id));
   const auto analysis = db.LoadAnalysis(run_id);
   if (!analysis) throw InputError(fmt::format("{}: run {} has not been analysed: run `trackwave analyze` first", db.path(), run_id));
-  const auto stats = db.LoadSectionStats(analysis->id);
+  bool edge_recorded = false;  // near_edge is stored since db/019
+  const auto stats = db.LoadSectionStats(analysis->id, &edge_recorded);
   const auto response = db.LoadResponse(run_id);
 
   struct Row {
@@ -119,7 +120,8 @@ int RunSections(const std::vector<std::string>& args, Context& ctx) {
                       {"band", s->band},
                       {"std_mm", Num(units::MToMm(s->std_m))},
                       {"peak_mm", Num(units::MToMm(s->peak_m))},
-                      {"peak_chainage_m", Num(s->peak_chainage_m)}});
+                      {"peak_chainage_m", Num(s->peak_chainage_m)},
+                      {"near_edge", edge_recorded ? nlohmann::json(s->near_edge) : nlohmann::json()}});
       arr.push_back({{"section_start_m", r.start},
                      {"section_end_m", r.end},
                      {"speed_kmh", Num(std::round(units::MsToKmh(r.speed_ms) * 1e6) / 1e6)},
@@ -137,20 +139,38 @@ int RunSections(const std::vector<std::string>& args, Context& ctx) {
   // (not resolved by the run, docs/analysis.md) or the channel not recorded: n/a, CSV empty.
   static const char* const kStatColumns[] = {"d1_std_mm", "d2_std_mm", "d3_std_mm",
                                              "al_d1_std_mm", "al_d2_std_mm", "al_d3_std_mm"};
-  auto band_stds = [](const Row& r) {
+  // `edge`: which of them are near a record end or gap (near_edge, docs/analysis.md step 7).
+  auto band_stds = [](const Row& r, std::array<bool, 6>* edge) {
     std::array<double, 6> v;
     v.fill(std::numeric_limits<double>::quiet_NaN());
+    edge->fill(false);
     for (const auto* s : r.stats) {
       const int b = s->band == "D1" ? 0 : s->band == "D2" ? 1 : s->band == "D3" ? 2 : -1;
       if (b < 0 || !std::isfinite(s->std_m)) continue;
       const bool level = s->channel == Channel::kLlLeft || s->channel == Channel::kLlRight;
       const bool alignment = s->channel == Channel::kAlLeft || s->channel == Channel::kAlRight;
       if (!level && !alignment) continue;
-      double& x = v[static_cast<std::size_t>(b + (alignment ? 3 : 0))];
+      const auto k = static_cast<std::size_t>(b + (alignment ? 3 : 0));
+      double& x = v[k];
       x = std::isnan(x) ? units::MToMm(s->std_m) : std::max(x, units::MToMm(s->std_m));
+      (*edge)[k] = (*edge)[k] || s->near_edge;
     }
     return v;
   };
+  // The section's bands near a record end or gap, "D2+D3+sensitive"; "-" when none; "" when
+  // not recorded (an analysis stored before db/019).
+  auto edge_bands = [&](const Row& r) -> std::string {
+    if (!edge_recorded) return "";
+    std::string out;
+    for (const char* band : {"D1", "D2", "D3", "sensitive"})
+      for (const auto* s : r.stats)
+        if (s->band == band && s->near_edge) {
+          out += (out.empty() ? "" : "+") + std::string(band);
+          break;
+        }
+    return out.empty() ? "-" : out;
+  };
+  bool any_edge = false;
   bool has_measured = false, has_lift = false;
   if (response)
     for (const auto& s : response->sections) {
@@ -160,7 +180,7 @@ int RunSections(const std::vector<std::string>& args, Context& ctx) {
   if (csv)
     ctx.out << "section_start_m,section_end_m,speed_kmh,valid_fraction,response_status,max_acc_z_ms2,max_acc_z_chainage_m,"
                "max_acc_y_ms2,sperling_wz_z,sperling_wz_y,max_unloading_ratio,measured_max_acc_z_ms2,severity,measured_corr_z,"
-               "d1_std_mm,d2_std_mm,d3_std_mm,al_d1_std_mm,al_d2_std_mm,al_d3_std_mm\n";
+               "d1_std_mm,d2_std_mm,d3_std_mm,al_d1_std_mm,al_d2_std_mm,al_d3_std_mm,near_edge_bands\n";
   else {
     if (response)
       ctx.out << fmt::format("run {}: response of {} ({} engine, {} track, band {:g}-{:g} m{}, travel {}, lead-in {:g} m{})\n",
@@ -191,15 +211,16 @@ int RunSections(const std::vector<std::string>& args, Context& ctx) {
     auto x = [&](double v, const char* f = "{:.3f}") { return ok ? Cell(v, f) : std::string(); };
     const std::string measured = ok && s->measured_max_acc_z_ms2 ? Cell(*s->measured_max_acc_z_ms2) : "";
     const std::string corr = ok && s->measured_corr_z ? Cell(*s->measured_corr_z) : "";
-    const auto stds = band_stds(r);
+    std::array<bool, 6> edge;
+    const auto stds = band_stds(r, &edge);
     if (csv)
-      ctx.out << fmt::format("{},{},{},{:.3f},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.start, r.end,
+      ctx.out << fmt::format("{},{},{},{:.3f},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.start, r.end,
                              Cell(units::MsToKmh(r.speed_ms), "{:.0f}"), r.valid, s ? ToString(s->status) : "",
                              x(s ? s->max_acc_z_ms2[0] : 0), x(s ? s->max_acc_z_chainage_m[0] : 0, "{:.2f}"),
                              x(s ? s->max_acc_y_ms2[0] : 0), x(s ? s->sperling_wz_z : 0, "{:.2f}"),
                              x(s ? s->sperling_wz_y : 0, "{:.2f}"), x(s ? s->max_unloading_ratio : 0), measured,
                              s ? scoring::SeverityName(s->severity) : "", corr, Cell(stds[0]), Cell(stds[1]),
-                             Cell(stds[2]), Cell(stds[3]), Cell(stds[4]), Cell(stds[5]));
+                             Cell(stds[2]), Cell(stds[3]), Cell(stds[4]), Cell(stds[5]), edge_bands(r));
     else
       ctx.out << fmt::format("{:>10.0f} {:>10.0f} {:>6} {:>5.2f} {:>13} {:>7} {:>11} {:>7} {:>6} {:>6} {:>6} {:>8}", r.start,
                              r.end, Cell(units::MsToKmh(r.speed_ms), "{:.0f}"), r.valid, s ? ToString(s->status) : "-",
@@ -208,11 +229,21 @@ int RunSections(const std::vector<std::string>& args, Context& ctx) {
                              x(s ? s->sperling_wz_y : 0, "{:.2f}"), x(s ? s->max_unloading_ratio : 0),
                              ok ? scoring::SeverityName(s->severity) : "");
     if (csv) continue;
-    for (double v : stds) ctx.out << fmt::format(" {:>12}", std::isfinite(v) ? Cell(v) : "n/a");
+    for (std::size_t c = 0; c < stds.size(); ++c) {
+      // A value biased by the filter's edge is marked (the footnote says so).
+      const std::string cell = std::isfinite(stds[c]) ? Cell(stds[c]) + (edge[c] ? "*" : " ") : "n/a ";
+      any_edge = any_edge || (edge[c] && std::isfinite(stds[c]));
+      ctx.out << fmt::format(" {:>12}", cell);
+    }
     if (has_measured) ctx.out << fmt::format(" {:>9} {:>6}", measured, corr);
     if (has_lift) ctx.out << fmt::format(" {:>7}", ok && s->wheel_lift_s > 0 ? Cell(1e3 * s->wheel_lift_s, "{:.1f}") : "");
     ctx.out << "\n";
   }
+  if (!csv && any_edge)
+    ctx.out << "* near a record end or gap (within the band filter's settling length): biased by the filter's edge, "
+               "kept and flagged near_edge\n";
+  if (!csv && !edge_recorded && !rows.empty())
+    ctx.out << "(near_edge not recorded: analysed before schema 019; analyze the run again to see it)\n";
   return 0;
 }
 

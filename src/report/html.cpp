@@ -514,20 +514,39 @@ std::string RenderHtml(const ReportInput& in) {
   // Findings table.
   h += fmt::format("<h2>Findings ({})</h2>\n<p class=\"small\">Click a column to sort. Chainage in the {} frame.</p>\n",
                    in.findings.size(), in.chainage_frame == "aligned" ? "aligned" : "recorded");
+  // A finding whose section statistic lies near a record end or gap (near_edge, stored since
+  // db/019): its value is biased by the filter's edge.
+  auto near_edge = [&](const scoring::Finding& f) {
+    const auto band = BandOfLabel(f.band);
+    if (!band) return false;
+    auto same = [](double a, double b) { return std::abs(a - b) <= 1e-6 * std::max(1.0, std::abs(b)); };
+    for (const auto& s : in.stats)
+      if (s.near_edge && s.channel == f.channel && same(s.section_start_m, f.section_start_m) &&
+          same(s.min_wavelength_m, band->min_wavelength_m) && same(s.max_wavelength_m, band->max_wavelength_m))
+        return true;
+    return false;
+  };
+  bool any_near_edge = false;
   h += "<table class=\"findings\"><thead><tr><th>id</th><th>severity</th><th>kind</th><th>channel</th><th>band</th>"
-       "<th>chainage</th><th>value</th><th>limit</th><th>ratio</th><th>speed [km/h]</th></tr></thead><tbody>\n";
+       "<th>chainage</th><th>value</th><th>limit</th><th>ratio</th><th>speed [km/h]</th><th>near edge</th></tr></thead>"
+       "<tbody>\n";
   for (const auto* fp : worst) {
     const auto& f = fp->finding;
+    const bool edge = near_edge(f);
+    any_near_edge = any_near_edge || edge;
     h += fmt::format(
         "<tr data-finding-id=\"{0}\"><td class=\"n\"><a href=\"#finding-{0}\">{0}</a></td><td data-v=\"{1}\"><span "
         "class=\"sev s{1}\">{2}</span></td><td>{3}</td><td>{4}</td><td>{5}</td><td data-v=\"{6:.2f}\">{7}</td>"
         "<td class=\"n\" data-v=\"{12:.4f}\">{8}</td><td class=\"n\" data-v=\"{13:.4f}\">{9}</td><td class=\"n\">{10:.2f}</td>"
-        "<td class=\"n\">{11:.0f}</td></tr>\n",
+        "<td class=\"n\">{11:.0f}</td><td>{14}</td></tr>\n",
         fp->id, f.severity, SeverityLabel(f.severity), Escape(f.kind), Escape(std::string(Info(f.channel).name)),
         Escape(f.band), f.chainage_m, KmPlusM(f.chainage_m), ValueText(f, f.value_m), ValueText(f, f.limit_m), f.ratio,
-        units::MsToKmh(f.speed_ms), ValueNumber(f, f.value_m), ValueNumber(f, f.limit_m));
+        units::MsToKmh(f.speed_ms), ValueNumber(f, f.value_m), ValueNumber(f, f.limit_m), edge ? "yes" : "");
   }
   h += "</tbody></table>\n";
+  if (any_near_edge)
+    h += "<p class=\"small\">Near edge: the section lies within the band filter's settling length of a record end "
+         "or gap, so its value is biased by the filter's edge; kept and scored (docs/analysis.md).</p>\n";
 
   // Details of the worst N.
   const std::size_t top = std::min(in.top, worst.size());

@@ -62,7 +62,7 @@ struct SectionStat {
   double limit_m = std::numeric_limits<double>::quiet_NaN();
   /// The section reaches within the band filter's settling length (FilterSettlingLength) of a
   /// segment end (the record's ends or a gap): its statistics are biased by the filter's edge.
-  /// Kept and scored, flagged (and warned); not stored.
+  /// Kept and scored, flagged (and warned); stored as section_stats.near_edge (db/019).
   bool near_edge = false;
 };
 

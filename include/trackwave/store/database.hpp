@@ -278,7 +278,9 @@ class Database {
 
   // Stored analyses for trends and reports (src/store/history.cpp).
   std::optional<StoredAnalysis> LoadAnalysis(long long run_id) const;
-  std::vector<scoring::SectionStat> LoadSectionStats(long long analysis_id) const;
+  /// `near_edge_recorded`: set to whether the rows have near_edge (NULL in rows stored before
+  /// db/019: read as false).
+  std::vector<scoring::SectionStat> LoadSectionStats(long long analysis_id, bool* near_edge_recorded = nullptr) const;
 
  private:
   friend class WriteTransaction;
