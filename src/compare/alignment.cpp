@@ -340,8 +340,10 @@ Alignment AlignRuns(const TrackRecord& run, const TrackRecord& reference, const 
   const double q0 = reference.segments.front().start_chainage_m, q1 = reference.segments.back().end_chainage_m();
   out.overlap_m = std::max(0.0, std::min(r1, q1 + o.max_offset_m) - std::max(r0, q0 - o.max_offset_m));
   if (out.overlap_m < o.window_m)
-    throw InputError(fmt::format("alignment: the runs do not overlap: run covers {:.1f}-{:.1f} m, reference "
+    throw InputError(fmt::format("alignment: the runs {}: run covers {:.1f}-{:.1f} m, reference "
                                  "{:.1f}-{:.1f} m (searching offsets up to {:g} m; a window needs {:g} m)",
+                                 out.overlap_m > 0 ? fmt::format("overlap by only {:.1f} m", out.overlap_m)
+                                                   : std::string("do not overlap"),
                                  r0, r1, q0, q1, o.max_offset_m, o.window_m));
 
   // The grids of both runs, for the anchor and for the windows; the reference's on a thread of

@@ -287,4 +287,23 @@ TEST_F(InputMessages, AnalyzeJudgesAResampledRunByTheSpacingItWasRecordedAt) {
   }
 }
 
+TEST_F(InputMessages, AlignSaysHowLittleTwoRunsOverlap) {
+  // A 100 m run inside its reference's range: they overlap, by less than a window (500 m).
+  ASSERT_EQ(Run("ingest sample_data/line_a_up.csv --db " + Db()).status, 0);
+  const auto part = dir_ / "short.csv";
+  {
+    std::ifstream in(fs::path(TRACKWAVE_SOURCE_DIR) / "sample_data/line_a_up.csv");
+    std::ofstream o(part);
+    std::string line;
+    for (int k = 0; k < 410 && std::getline(in, line); ++k) o << line << "\n";
+  }
+  ASSERT_EQ(Run("ingest " + part.string() + " --db " + Db()).status, 0);
+  const auto r = Run("align --db " + Db() + " --run 2");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("alignment: the runs overlap by only 99.8 m: run covers 100000.0-100099.8 m, reference "
+                       "100000.0-112000.0 m (searching offsets up to 500 m; a window needs 500 m)"),
+            std::string::npos)
+      << r.err;
+}
+
 }  // namespace
