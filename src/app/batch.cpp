@@ -679,6 +679,7 @@ std::string BatchSummary::Json() const {
   for (const auto& f : files)
     per_file.push_back({{"file", f.file}, {"status", kStatus[static_cast<int>(f.status)]},
                         {"run_id", f.run_id ? nlohmann::json(f.run_id) : nlohmann::json(nullptr)},
+                        {"reason", f.reason.empty() ? nlohmann::json(nullptr) : nlohmann::json(f.reason)},
                         {"warnings", f.warnings}, {"bands", BandsJson(f.bands)}, {"notes", f.notes},
                         {"report", f.report.empty() ? nlohmann::json(nullptr) : nlohmann::json(f.report)}});
   j["per_file"] = per_file;

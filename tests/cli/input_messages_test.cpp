@@ -155,14 +155,24 @@ TEST_F(InputMessages, BatchSaysPerFileWhatIngestSays) {
   EXPECT_NE(j["per_file"][1]["warnings"][0].get<std::string>().find("al_left: standard deviation"), std::string::npos);
   EXPECT_TRUE(j["per_file"][2]["warnings"].empty());
 
-  // A duplicate says nothing of its bands (it was said when it was stored).
+  EXPECT_TRUE(j["per_file"][0]["reason"].is_null());
+
+  // A duplicate says nothing of its bands (it was said when it was stored); a quarantined file
+  // has its reason, as in "quarantined".
   Track(dir_ / "inbox" / "a_coarse_again.csv", 1.9, 3000);
+  std::ofstream(dir_ / "inbox" / "b_bad.csv") << "chainage_m,ll_left_mm\n0,abc\n";
   const auto rd = Run("batch" + BatchDirs() + " --db " + Db() + kScoring + " --format json");
-  ASSERT_EQ(rd.status, 0) << rd.err;
-  const auto d = nlohmann::json::parse(rd.out)["per_file"].at(0);
+  ASSERT_EQ(rd.status, 1) << rd.err;
+  const auto jd = nlohmann::json::parse(rd.out);
+  const auto& d = jd["per_file"].at(0);
   EXPECT_EQ(d["status"], "duplicate");
   EXPECT_EQ(d["run_id"], 1);
   EXPECT_TRUE(d["bands"].empty());
+  const auto& q = jd["per_file"].at(1);
+  EXPECT_EQ(q["status"], "quarantined");
+  EXPECT_TRUE(q["run_id"].is_null());
+  EXPECT_EQ(q["reason"], jd["quarantined"].at(0)["reason"]);
+  EXPECT_FALSE(q["reason"].get<std::string>().empty());
 }
 
 TEST_F(InputMessages, PsdFilterAndSimulateRecogniseTheProfileAsIngestDoes) {

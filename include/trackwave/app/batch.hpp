@@ -64,7 +64,7 @@ struct BatchSummary {
   std::array<int, 4> Findings() const;
   /// {"files", "ingested", "duplicates", "quarantined": [{"file", "reason"}], "runs": [ids
   /// ingested], "findings": {"watch", "action", "urgent"}, "seconds", "per_file": [{"file",
-  /// "status", "run_id", "warnings", "bands", "notes", "report"}]}
+  /// "status", "run_id", "reason", "warnings", "bands", "notes", "report"}]}
   std::string Json() const;
 };
 
