@@ -378,6 +378,8 @@ class Pipeline : public core::LoopHelpers {
   void Offer(std::shared_ptr<core::SharedLoop> loop) override {
     {
       std::lock_guard<std::mutex> lock(mutex_);
+      // Loops whose items are all taken are dropped here too: a long inbox offers two per file.
+      while (!offered_.empty() && !offered_.front()->Open()) offered_.pop_front();
       offered_.push_back(std::move(loop));
     }
     space_.notify_all();
