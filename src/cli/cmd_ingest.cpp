@@ -113,6 +113,8 @@ int RunIngest(const std::vector<std::string>& args, Context& ctx) {
       nlohmann::json reps = nlohmann::json::array();
       for (const auto& r : rec.repairs) reps.push_back({{"kind", r.kind}, {"count", r.count}, {"detail", r.detail}});
       item["repairs"] = reps;
+      const auto warnings = app::IngestWarnings(*outcome.run, id);  // as batch's per_file has them
+      item["warnings"] = warnings;
       ctx.ProgressDone();
       if (format == "table") {
         const std::string resolves =
@@ -129,8 +131,7 @@ int RunIngest(const std::vector<std::string>& args, Context& ctx) {
         for (const auto& r : rec.repairs)
           if (!io::IsWarning(r)) ctx.out << fmt::format("  repair {}: {} ({})\n", r.kind, r.detail, r.count);
       }
-      for (const auto& w : app::IngestWarnings(*outcome.run, id))
-        ctx.err << fmt::format("trackwave: warning: {}: {}\n", file, w);
+      for (const auto& w : warnings) ctx.err << fmt::format("trackwave: warning: {}: {}\n", file, w);
       if (vm.count("align")) item["alignment"] = AlignNewRun(db, id, format == "table", ctx);
     } catch (const std::exception& e) {
       // A bad file is reported and skipped; the others go on. Storage and configuration

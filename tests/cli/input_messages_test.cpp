@@ -148,6 +148,7 @@ TEST_F(InputMessages, BatchSaysPerFileWhatIngestSays) {
     EXPECT_EQ(f["status"], "ingested");
     EXPECT_EQ(f["run_id"], static_cast<long long>(k + 1));
     EXPECT_EQ(f["bands"], ingest_json[k]["bands"]) << k;
+    EXPECT_EQ(f["warnings"], ingest_json[k]["warnings"]) << k;
   }
   EXPECT_EQ(j["per_file"][0]["bands"][0]["coverage"], "partly resolved");
   EXPECT_TRUE(j["per_file"][0]["warnings"].empty());
@@ -295,6 +296,12 @@ TEST_F(InputMessages, AnalyzeJudgesAResampledRunByTheSpacingItWasRecordedAt) {
     j = nlohmann::json::parse(r.out);
     EXPECT_GT(CountD1(j, false), 10 * CountD1(j, true));  // n/a only where a section has no data
   }
+  // The response model's default input band starts where the recording resolves: 3.8 m for the
+  // 1.9 m file (on its 0.25 m grid it would have been the default 1.5 m).
+  r = Run("simulate --vehicle sample_data/vehicles/crh380.toml --speed 300 --track rigid --format json --input " +
+          medium.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NEAR(nlohmann::json::parse(r.out)["input"]["band_m"][0].get<double>(), 3.8, 1e-9) << r.out.substr(0, 400);
 }
 
 TEST_F(InputMessages, AlignSaysHowLittleTwoRunsOverlap) {
