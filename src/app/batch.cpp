@@ -504,17 +504,25 @@ class Pipeline : public core::LoopHelpers {
     c.run = run;
     // The writer stores the run meanwhile (with --jobs 1 it waits: one core, one step at a time).
     if (!serial_) Publish(index, Computed(c), false);
-    // The PSDs first, on the file's share of the cores: the analysis comes last, so that the
-    // writer, storing each channel's statistics as it is analysed, has only the last channel's
-    // left when the file is complete (PSDs computed last would be the file's whole tail).
-    Guard(c, [&] {
-      c.psds = GeometryPsds(run->record, options_->psd, nullptr, StepThreads(), this);
-      trace::Mark("psds done");
-    });
-    if (!c.error.empty() || c.fatal) {
-      c.psds.clear();
-      Finish(index, c, run);
-      return;
+    // The PSDs and the analysis, in the order that ends the file soonest. A file with every core
+    // to itself computes its PSDs first, beside the writer storing its run: the writer, storing
+    // each channel's statistics as it is analysed, then has only the last channel's left at the
+    // end. A file that shares the cores computes them last: four short loops that a worker whose
+    // files are done can share, where the analysis's last channel would often run alone.
+    const bool psds_first = StepThreads() >= cores_;
+    auto compute_psds = [&] {
+      if (c.error.empty() && !c.fatal) Guard(c, [&] {
+        c.psds = GeometryPsds(run->record, options_->psd, nullptr, StepThreads(), this);
+        trace::Mark("psds done");
+      });
+      if (!c.error.empty() || c.fatal) c.psds.clear();
+    };
+    if (psds_first) {
+      compute_psds();
+      if (!c.error.empty() || c.fatal) {
+        Finish(index, c, run);
+        return;
+      }
     }
     {
       const unsigned threads = StepThreads();
@@ -578,7 +586,20 @@ class Pipeline : public core::LoopHelpers {
       c.analysis.reset();
       c.response.reset();
     }
+    if (!psds_first) {
+      if (!serial_) PublishAnalysis(index, c);  // the writer finishes the analysis meanwhile
+      compute_psds();
+    }
     Finish(index, c, run);
+  }
+
+  void PublishAnalysis(std::size_t index, Computed& c) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      MoveAnalysis(c, slots_[index].c);
+      slots_[index].analysed = true;
+    }
+    ready_.notify_all();
   }
 
   // The file is complete, or has failed: the writer may take the rest of it.
@@ -587,7 +608,12 @@ class Pipeline : public core::LoopHelpers {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       Slot& slot = slots_[index];
-      MoveAnalysis(c, slot.c);
+      if (!slot.analysed) {
+        MoveAnalysis(c, slot.c);  // serial, or a file that failed before its analysis
+      } else {
+        slot.c.error = c.error;  // a PSD that failed: the writer rolls the file back
+        slot.c.fatal = c.fatal;
+      }
       slot.c.psds = std::move(c.psds);
       if (!slot.prepared) {  // serial: the first the writer hears of this file
         slot.c.path = c.path;
