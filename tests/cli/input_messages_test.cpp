@@ -4,7 +4,6 @@
 // reader profile from the header as ingest does; analyze judges what a resampled run resolves
 // by the spacing it was recorded at. End to end through the binary.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -14,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "../app/test_support.hpp"
 #include "run_cli.hpp"
 
 namespace {
@@ -26,9 +26,7 @@ constexpr double kPi = 3.14159265358979323846;
 class InputMessages : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("trackwave_inmsg_" + std::to_string(getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
+    dir_ = trackwave::testing::FreshTestDir("trackwave_inmsg");
     fs::create_directories(dir_ / "inbox");
   }
   void TearDown() override { fs::remove_all(dir_); }

@@ -3,7 +3,6 @@
 // gap are flagged in section_stats, and `sections` (table, CSV, JSON) and the report show it;
 // rows stored before db/019 (NULL) show nothing. End to end through the binary.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <SQLiteCpp/SQLiteCpp.h>
 
@@ -13,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "../app/test_support.hpp"
 #include "run_cli.hpp"
 
 namespace {
@@ -25,9 +25,7 @@ constexpr double kPi = 3.14159265358979323846;
 class NearEdge : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("trackwave_nearedge_" + std::to_string(getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
+    dir_ = trackwave::testing::FreshTestDir("trackwave_nearedge");
     fs::create_directories(dir_ / "inbox");
     // 3 km at 0.25 m with an 8 mm, 110 m level wave (urgent at 350 km/h everywhere, so there are
     // findings in the end sections too) and a 13 m, 1 mm one.
