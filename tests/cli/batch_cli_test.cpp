@@ -118,11 +118,12 @@ TEST_F(BatchCli, ASecondBatchOnTheSameDatabaseExitsThreeOrWaits) {
   EXPECT_NE(Err().find("pid " + std::to_string(getpid())), std::string::npos) << Err();
   EXPECT_TRUE(fs::exists(dir_ / "inbox" / "a.csv"));
   // --wait: runs once the holder lets go.
+  // t0 is taken before the releasing thread starts, so the holder lets go at t0 + 400 ms or later.
+  const auto t0 = std::chrono::steady_clock::now();
   std::thread release([&] {
     std::this_thread::sleep_for(std::chrono::milliseconds(400));
     lock.reset();
   });
-  const auto t0 = std::chrono::steady_clock::now();
   EXPECT_EQ(Run("batch" + Dirs() + " --wait"), 0) << Err();
   release.join();
   EXPECT_GE(std::chrono::steady_clock::now() - t0, std::chrono::milliseconds(400));

@@ -56,14 +56,27 @@ TEST(SharedLoop, AJoinAfterTheLastItemIsTakenReturnsAtOnce) {
 }
 
 TEST(SharedLoop, AThrowingItemStopsTheRestAndIsRethrownByTheOwner) {
-  std::atomic<int> ran{0};
-  EXPECT_THROW(RunShared(100, 2, nullptr,
+  // On the owner's thread alone the order is fixed: items 0-2 run, 3 throws, none after it begins.
+  int ran_alone = 0;
+  EXPECT_THROW(RunShared(100, 1, nullptr,
                          [&](std::size_t i) {
                            if (i == 3) throw std::runtime_error("item 3");
-                           ++ran;
+                           ++ran_alone;
                          }),
                std::runtime_error);
-  EXPECT_LT(ran.load(), 99);  // items after the error were not all begun
+  EXPECT_EQ(ran_alone, 3);
+
+  // With two threads the other one may finish every remaining item before the throw lands
+  // (the scheduler decides), so only what holds for every interleaving is checked: the error
+  // reaches the owner and no item runs twice.
+  std::vector<std::atomic<int>> runs(100);
+  EXPECT_THROW(RunShared(runs.size(), 2, nullptr,
+                         [&](std::size_t i) {
+                           if (i == 3) throw std::runtime_error("item 3");
+                           ++runs[i];
+                         }),
+               std::runtime_error);
+  for (std::size_t i = 0; i < runs.size(); ++i) EXPECT_LE(runs[i], 1) << "item " << i;
 }
 
 TEST(SharedLoop, OneItemIsNotOffered) {
