@@ -198,7 +198,8 @@ int RunSections(const std::vector<std::string>& args, Context& ctx) {
                                       : std::string());
     ctx.out << fmt::format("{:>10} {:>10} {:>6} {:>5} {:>13} {:>7} {:>11} {:>7} {:>6} {:>6} {:>6} {:>8}", "from_m", "to_m",
                            "km/h", "valid", "status", "az_m/s2", "at_m", "ay_m/s2", "Wz_z", "Wz_y", "unload", "severity");
-    for (const char* c : kStatColumns) ctx.out << fmt::format(" {:>12}", c);
+    // A value cell is the number and one mark character ("*" or " "): the name ends where the number does.
+    for (const char* c : kStatColumns) ctx.out << fmt::format(" {:>12} ", c);
     // The run's measured carbody acceleration beside the predicted one (the paper's 3.3 check).
     if (has_measured) ctx.out << fmt::format(" {:>9} {:>6}", "meas_az", "corr");
     // Wheel lift (docs/model.md "Wheel lift"): time with a wheel out of contact in the window.
@@ -233,7 +234,7 @@ int RunSections(const std::vector<std::string>& args, Context& ctx) {
       // A value biased by the filter's edge is marked (the footnote says so).
       const std::string cell = std::isfinite(stds[c]) ? Cell(stds[c]) + (edge[c] ? "*" : " ") : "n/a ";
       any_edge = any_edge || (edge[c] && std::isfinite(stds[c]));
-      ctx.out << fmt::format(" {:>12}", cell);
+      ctx.out << fmt::format(" {:>13}", cell);
     }
     if (has_measured) ctx.out << fmt::format(" {:>9} {:>6}", measured, corr);
     if (has_lift) ctx.out << fmt::format(" {:>7}", ok && s->wheel_lift_s > 0 ? Cell(1e3 * s->wheel_lift_s, "{:.1f}") : "");

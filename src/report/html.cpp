@@ -153,6 +153,19 @@ Series Decimated(const Trace& t, double x0, double x1, int columns, std::string 
   return s;
 }
 
+/// The chainage window of a finding's detail plots: `width_m` centred on the finding, moved
+/// inside the record where the finding is near its start or end (a plot of nothing before the
+/// first sample tells the reader nothing), and the whole record when it is shorter.
+std::pair<double, double> DetailWindow(const TrackRecord& rec, double chainage_m, double width_m) {
+  double x0 = chainage_m - 0.5 * width_m, x1 = chainage_m + 0.5 * width_m;
+  if (rec.segments.empty()) return {x0, x1};
+  const double first = rec.segments.front().start_chainage_m, last = rec.segments.back().end_chainage_m();
+  if (last - first <= width_m) return {first, last};
+  if (x0 < first) x1 += first - x0, x0 = first;
+  if (x1 > last) x0 -= x1 - last, x1 = last;
+  return {x0, x1};
+}
+
 double AbsMax(const std::vector<double>& v) {
   double m = 0;
   for (double x : v)
@@ -554,7 +567,8 @@ std::string RenderHtml(const ReportInput& in) {
   for (std::size_t k = 0; k < top; ++k) {
     const auto& f = worst[k]->finding;
     const long long id = worst[k]->id;
-    const double x0 = f.chainage_m - 500, x1 = f.chainage_m + 500;
+    const auto window = DetailWindow(in.record, f.chainage_m, 1000.0);
+    const double x0 = window.first, x1 = window.second;
     h += fmt::format("<div class=\"detail\" id=\"finding-{}\"><h3><span class=\"sev s{}\">{}</span> Finding {}: {} on {} at "
                      "{}</h3>\n<p class=\"small\">{}</p>\n",
                      id, f.severity, SeverityLabel(f.severity), id, Escape(f.kind), Escape(std::string(Info(f.channel).name)),
@@ -608,8 +622,9 @@ std::string RenderHtml(const ReportInput& in) {
     p.XTickFormat(KmPlusM);
     const bool level = IsResponse(f) ? f.channel != Channel::kAccY : IsLongitudinalLevel(f.channel);
     p.YAxis(level ? "longitudinal level [mm]" : "alignment [mm]", -ymax, ymax);
-    h += "<figure>" + p.Render(fmt::format("f{}", id), fmt::format("+-500 m around {}", KmPlusM(f.chainage_m)),
-                               "signal around the finding") +
+    h += "<figure>" +
+         p.Render(fmt::format("f{}", id), fmt::format("{} to {}, around {}", KmPlusM(x0), KmPlusM(x1), KmPlusM(f.chainage_m)),
+                  "signal around the finding") +
          "<figcaption>" + caption + "</figcaption></figure>\n";
     if (in.response) {
       const auto& r = *in.response;

@@ -79,6 +79,18 @@ std::string ResolvableText(const dsp::WavelengthRange& r) {
   return fmt::format("the run resolves {:g}-{:g} m ({})", r.min_m, r.max_m, r.source);
 }
 
+/// "S110 (55-220 m) partly resolved: the run resolves 1.5-200 m (measurement system), so
+/// 200-220 m (7 % of the band) is missing: its statistics and peaks understate the track's".
+std::string PartlyResolvedWarning(const dsp::Band& band, const dsp::WavelengthRange& r, double coverage) {
+  std::string missing;
+  if (r.min_m > band.min_wavelength_m) missing = fmt::format("{:g}-{:g} m", band.min_wavelength_m, r.min_m);
+  if (r.max_m < band.max_wavelength_m)
+    missing += (missing.empty() ? "" : " and ") + fmt::format("{:g}-{:g} m", r.max_m, band.max_wavelength_m);
+  return fmt::format("{} partly resolved: {}, so {} ({:.0f} % of the band, on a log scale) is missing: its "
+                     "statistics and peaks understate the track's",
+                     band.Label(), ResolvableText(r), missing, 100.0 * (1.0 - coverage));
+}
+
 }  // namespace
 
 dsp::WavelengthRange RunResolvableRange(const TrackRecord& record) {
@@ -226,8 +238,7 @@ AnalysisResult AnalyzeRecord(const TrackRecord& record, const ThresholdTable& th
         out.warnings.push_back(
             fmt::format("{} not available: {}; its statistics are n/a and it is not scored", band.Label(), why));
       else if (const double c = BandCoverage(band, resolvable); c < 1.0 - 1e-9)
-        out.warnings.push_back(
-            fmt::format("{} partly resolved: {}; its statistics understate", band.Label(), ResolvableText(resolvable)));
+        out.warnings.push_back(PartlyResolvedWarning(band, resolvable, c));
       bands.push_back(run);
     };
     for (const char* b : {"D1", "D2", "D3"}) {

@@ -104,10 +104,13 @@ TEST_F(NearEdge, StoredAndShownBySectionsAndTheReport) {
   EXPECT_NE(html.find("<td>yes</td></tr>"), std::string::npos);
   EXPECT_NE(html.find("<td></td></tr>"), std::string::npos);  // and not the others
   EXPECT_NE(html.find("Near edge: the section lies within"), std::string::npos);
-  // The detail plot of the finding at 0+082 reaches 500 m before the record's start: its axis
-  // is labelled -0+400 .. -0+100, not -1+600 .. -1+900.
-  EXPECT_NE(html.find("-0+400"), std::string::npos);
-  EXPECT_EQ(html.find("-1+"), std::string::npos);
+  // The detail plot of the finding at 0+082 would reach 418 m before the record's start: its
+  // window moves inside the record (0+000 to 1+000), so no axis shows chainage before the start.
+  EXPECT_NE(html.find("0+000 to 1+000, around 0+0"), std::string::npos);
+  EXPECT_EQ(html.find(">-0+"), std::string::npos);
+  EXPECT_EQ(html.find(">-1+"), std::string::npos);
+  // and at the other end likewise: the record ends at 3+000.
+  EXPECT_NE(html.find("2+000 to 3+000, around 2+"), std::string::npos);
 
   // The batch stores the same flags (its writer stores the statistics as they are computed).
   r = Run("batch --inbox " + (dir_ / "inbox").string() + " --db " + Db("b.db") + " --done " +

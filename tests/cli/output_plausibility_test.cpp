@@ -2,8 +2,10 @@
 // What analyze, sections and report say about a run (session 8, output plausibility): end to end
 // through the binary, on the bundled sample data.
 #include <gtest/gtest.h>
+
 #include <unistd.h>
 
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -167,6 +169,17 @@ TEST_F(OutputPlausibility, SectionsTableAndCsvCarryTheBandStatisticsAndNaForBand
   ASSERT_EQ(table.status, 0) << table.err;
   EXPECT_NE(table.out.find("d1_std_mm"), std::string::npos) << table.out;
   EXPECT_NE(table.out.find("n/a"), std::string::npos) << table.out;
+  // The column's name ends where its numbers end (the "*" mark stands after both).
+  std::stringstream tl(table.out);
+  std::string line, head;
+  while (std::getline(tl, line) && head.empty())
+    if (line.find("from_m") != std::string::npos) head = line;
+  ASSERT_FALSE(head.empty()) << table.out;
+  const std::size_t d3_end = head.find("d3_std_mm") + std::string("d3_std_mm").size();
+  ASSERT_TRUE(std::getline(tl, line)) << table.out;
+  ASSERT_GT(line.size(), d3_end) << line;
+  EXPECT_TRUE(std::isdigit(static_cast<unsigned char>(line[d3_end - 1]))) << head << "\n" << line;
+  EXPECT_TRUE(line[d3_end] == ' ' || line[d3_end] == '*') << head << "\n" << line;
 }
 
 TEST_F(OutputPlausibility, SectionsStatesTheRealUnscoredLengthAtTheSegmentStart) {
