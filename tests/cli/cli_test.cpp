@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "../app/test_support.hpp"
 #include "trackwave/store/database.hpp"
 
 namespace {
@@ -33,11 +34,7 @@ std::string Slurp(const fs::path& p) {
 class Cli : public ::testing::Test {
  protected:
   void SetUp() override {
-    // The process id keeps two checkouts testing at once on one machine out of each other's way.
-    dir_ = fs::temp_directory_path() / ("trackwave_cli_" + std::to_string(getpid()) + "_" +
-                                        std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = trackwave::testing::FreshTestDir("trackwave_cli");
   }
   void TearDown() override { fs::remove_all(dir_); }
 

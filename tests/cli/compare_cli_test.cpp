@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "../app/test_support.hpp"
 #include "trackwave/core/date.hpp"
 #include "trackwave/dsp/generator.hpp"
 #include "trackwave/dsp/spectra.hpp"
@@ -30,9 +31,7 @@ struct Result {
 class CompareCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("trackwave_compare_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = trackwave::testing::FreshTestDir("trackwave_compare");
   }
   void TearDown() override { fs::remove_all(dir_); }
   Result Run(const std::string& args) {

@@ -20,6 +20,7 @@
 #include <set>
 #include <thread>
 
+#include "../app/test_support.hpp"
 #include "run_cli.hpp"
 
 namespace {
@@ -31,9 +32,7 @@ using Clock = std::chrono::steady_clock;
 class Crash : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("trackwave_crash_" + std::to_string(getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
+    dir_ = trackwave::testing::FreshTestDir("trackwave_crash");
     fs::create_directories(dir_ / "files");
   }
   void TearDown() override { fs::remove_all(dir_); }

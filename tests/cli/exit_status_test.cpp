@@ -10,6 +10,7 @@
 
 #include <filesystem>
 
+#include "../app/test_support.hpp"
 #include "run_cli.hpp"
 
 namespace {
@@ -20,10 +21,7 @@ using trackwave::testing::RunTrackwave;
 class ExitStatus : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("trackwave_exit_" + std::to_string(getpid()) + "_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = trackwave::testing::FreshTestDir("trackwave_exit");
   }
   void TearDown() override { fs::remove_all(dir_); }
   trackwave::testing::CliResult Run(const std::string& args, const std::string& env = "") {

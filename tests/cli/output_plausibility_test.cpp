@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "../app/test_support.hpp"
 #include "run_cli.hpp"
 
 namespace {
@@ -24,10 +25,7 @@ using trackwave::testing::CliResult;
 class OutputPlausibility : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("trackwave_outplaus_" + std::to_string(getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = trackwave::testing::FreshTestDir("trackwave_outplaus");
   }
   void TearDown() override { fs::remove_all(dir_); }
   CliResult Run(const std::string& args) { return trackwave::testing::RunTrackwave(args, dir_); }

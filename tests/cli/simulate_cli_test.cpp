@@ -13,6 +13,7 @@
 #include <sstream>
 #include <nlohmann/json.hpp>
 
+#include "../app/test_support.hpp"
 #include "run_cli.hpp"
 
 namespace {
@@ -26,10 +27,7 @@ constexpr double kPi = 3.14159265358979323846;
 class SimulateCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("trackwave_simcli_" + std::to_string(getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = trackwave::testing::FreshTestDir("trackwave_simcli");
   }
   void TearDown() override { fs::remove_all(dir_); }
   CliResult Run(const std::string& args) { return RunTrackwave(args, dir_); }
