@@ -79,15 +79,15 @@ std::string ResolvableText(const dsp::WavelengthRange& r) {
   return fmt::format("the run resolves {:g}-{:g} m ({})", r.min_m, r.max_m, r.source);
 }
 
-/// "S110 (55-220 m) partly resolved: the run resolves 1.5-200 m (measurement system), so
-/// 200-220 m (7 % of the band) is missing: its statistics and peaks understate the track's".
+/// "S110 (55-220 m) partly resolved: the run resolves 1.5-200 m (measurement system); 200-220 m
+/// (7 % of the band, on a log scale) is missing, so its statistics and peaks may understate the track".
 std::string PartlyResolvedWarning(const dsp::Band& band, const dsp::WavelengthRange& r, double coverage) {
   std::string missing;
   if (r.min_m > band.min_wavelength_m) missing = fmt::format("{:g}-{:g} m", band.min_wavelength_m, r.min_m);
   if (r.max_m < band.max_wavelength_m)
     missing += (missing.empty() ? "" : " and ") + fmt::format("{:g}-{:g} m", r.max_m, band.max_wavelength_m);
-  return fmt::format("{} partly resolved: {}, so {} ({:.0f} % of the band, on a log scale) is missing: its "
-                     "statistics and peaks understate the track's",
+  return fmt::format("{} partly resolved: {}; {} ({:.0f} % of the band, on a log scale) is missing, so its "
+                     "statistics and peaks may understate the track",
                      band.Label(), ResolvableText(r), missing, 100.0 * (1.0 - coverage));
 }
 

@@ -92,9 +92,9 @@ TEST(Resolution, APartlyResolvedBandIsComputedAndTheWarningNamesTheMissingPart) 
   // A 5-60 m system: D1 (3-25 m) misses 3-5 m, log(5/3)/log(25/3) = 24 % of its octaves; D2
   // (25-70 m) misses 60-70 m, log(70/60)/log(70/25) = 15 %. Both at least half inside: computed.
   const auto res = AnalyzeRecord(Record(0.25, "5", "60"), ThresholdTable{}, {}, SpeedSource{}, AnalysisOptions{});
-  EXPECT_TRUE(Warns(res, "D1 (3-25 m) partly resolved: the run resolves 5-60 m (measurement system), so 3-5 m (24 % "
-                         "of the band, on a log scale) is missing: its statistics and peaks understate"));
-  EXPECT_TRUE(Warns(res, "D2 (25-70 m) partly resolved: the run resolves 5-60 m (measurement system), so 60-70 m "
+  EXPECT_TRUE(Warns(res, "D1 (3-25 m) partly resolved: the run resolves 5-60 m (measurement system); 3-5 m (24 % "
+                         "of the band, on a log scale) is missing, so its statistics and peaks may understate"));
+  EXPECT_TRUE(Warns(res, "D2 (25-70 m) partly resolved: the run resolves 5-60 m (measurement system); 60-70 m "
                          "(15 % of the band"));
   for (const auto& s : res.stats) {
     if (s.band == "D1" || s.band == "D2") {
