@@ -623,7 +623,7 @@ std::string RenderHtml(const ReportInput& in) {
     const bool level = IsResponse(f) ? f.channel != Channel::kAccY : IsLongitudinalLevel(f.channel);
     p.YAxis(level ? "longitudinal level [mm]" : "alignment [mm]", -ymax, ymax);
     h += "<figure>" +
-         p.Render(fmt::format("f{}", id), fmt::format("{} to {}, around {}", KmPlusM(x0), KmPlusM(x1), KmPlusM(f.chainage_m)),
+         p.Render(fmt::format("f{}", id), fmt::format("The signal from {} to {} (finding at {})", KmPlusM(x0), KmPlusM(x1), KmPlusM(f.chainage_m)),
                   "signal around the finding") +
          "<figcaption>" + caption + "</figcaption></figure>\n";
     if (in.response) {

@@ -106,11 +106,11 @@ TEST_F(NearEdge, StoredAndShownBySectionsAndTheReport) {
   EXPECT_NE(html.find("Near edge: the section lies within"), std::string::npos);
   // The detail plot of the finding at 0+082 would reach 418 m before the record's start: its
   // window moves inside the record (0+000 to 1+000), so no axis shows chainage before the start.
-  EXPECT_NE(html.find("0+000 to 1+000, around 0+0"), std::string::npos);
+  EXPECT_NE(html.find("from 0+000 to 1+000 (finding at 0+0"), std::string::npos);
   EXPECT_EQ(html.find(">-0+"), std::string::npos);
   EXPECT_EQ(html.find(">-1+"), std::string::npos);
   // and at the other end likewise: the record ends at 3+000.
-  EXPECT_NE(html.find("2+000 to 3+000, around 2+"), std::string::npos);
+  EXPECT_NE(html.find("from 2+000 to 3+000 (finding at 2+"), std::string::npos);
 
   // The batch stores the same flags (its writer stores the statistics as they are computed).
   r = Run("batch --inbox " + (dir_ / "inbox").string() + " --db " + Db("b.db") + " --done " +
