@@ -159,9 +159,14 @@ std::string Plot::Render(const std::string& id, const std::string& title, const 
   const auto yt = y_log_ ? LogTicks(y0_, y1_) : LinearTicks(y0_, y1_, 5);
   for (double v : xt) {
     const double p = Px(v);
-    s += fmt::format("<line x1=\"{0:.1f}\" x2=\"{0:.1f}\" y1=\"{1}\" y2=\"{2}\" class=\"g\"/><text x=\"{0:.1f}\" y=\"{3}\" "
-                     "class=\"tx\">{4}</text>\n",
-                     p, T, B + 4, B + 16, Escape(x_format_ ? x_format_(v) : Number(v)));
+    const std::string label = x_format_ ? x_format_(v) : Number(v);
+    // A label centred on a tick near the right edge would be cut off (10 px type: about 6.4 px a
+    // character): it ends at the edge instead.
+    const bool at_edge = p + 3.2 * static_cast<double>(label.size()) > width_ - 2;
+    s += fmt::format("<line x1=\"{0:.1f}\" x2=\"{0:.1f}\" y1=\"{1}\" y2=\"{2}\" class=\"g\"/><text x=\"{3:.1f}\" y=\"{4}\" "
+                     "class=\"tx\"{5}>{6}</text>\n",
+                     p, T, B + 4, at_edge ? width_ - 2.0 : p, B + 16, at_edge ? " style=\"text-anchor:end\"" : "",
+                     Escape(label));
   }
   for (double v : yt) {
     const double p = Py(v);
