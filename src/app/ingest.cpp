@@ -112,6 +112,7 @@ std::string ProfileConfigJson(const io::ReaderProfile& p) {
   j["canonical_columns"] = p.canonical_columns;
   j["spacing_m"] = p.repair.spacing_m;
   j["max_gap_m"] = p.repair.max_gap_m;
+  j["max_step_back_m"] = p.repair.max_step_back_m;
   j["lateral_frame"] = p.repair.vehicle_frame ? "vehicle" : "track";
   j["missing_values"] = p.missing_values;
   nlohmann::json chans = nlohmann::json::array();

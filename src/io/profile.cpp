@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <toml++/toml.h>
 
 #include "trackwave/core/date.hpp"
@@ -25,6 +26,9 @@ std::string RepairOptions::Validate() const {
     return fmt::format("spacing_m = {} (expected 0 < spacing_m <= 10)", spacing_m);
   if (!(max_gap_m > spacing_m))
     return fmt::format("max_gap_m = {} (expected more than spacing_m = {})", max_gap_m, spacing_m);
+  if (!(max_step_back_m >= max_gap_m) || !std::isfinite(max_step_back_m))
+    return fmt::format("max_step_back_m = {} (expected a finite value of at least max_gap_m = {})", max_step_back_m,
+                       max_gap_m);
   return {};
 }
 
@@ -84,7 +88,7 @@ const std::vector<TableKeys>& ProfileKeys() {
       {"preamble", {"line", "field", "key"}},
       {"chainage", {"format", "column", "position", "km_column", "km_position", "m_column", "m_position"}},
       {"channel", {"name", "column", "position", "unit", "scale", "sign", "optional"}},
-      {"repair", {"spacing_m", "max_gap_m", "lateral_frame"}},
+      {"repair", {"spacing_m", "max_gap_m", "max_step_back_m", "lateral_frame"}},
   };
   return keys;
 }
@@ -190,6 +194,7 @@ class ProfileParser {
     if (auto* rep = root_["repair"].as_table()) {
       p.repair.spacing_m = Double(*rep, "repair.spacing_m", p.repair.spacing_m, "spacing_m");
       p.repair.max_gap_m = Double(*rep, "repair.max_gap_m", p.repair.max_gap_m, "max_gap_m");
+      p.repair.max_step_back_m = Double(*rep, "repair.max_step_back_m", p.repair.max_step_back_m, "max_step_back_m");
       std::string frame = String(*rep, "repair.lateral_frame", "vehicle", "lateral_frame");
       if (frame != "vehicle" && frame != "track")
         Fail("repair.lateral_frame", frame, "\"vehicle\" or \"track\"");

@@ -686,34 +686,70 @@ TrackRecord BuildRecord(RawTable t, const RepairOptions& options) {
   // then needs no index table).
   std::vector<std::size_t> keep;
   std::size_t kept = 0;
-  long long repeated = 0, backward = 0;
+  long long repeated = 0, backward = 0, outliers = 0;
   long long first_repeat_line = 0, first_back_line = 0;
+  std::string first_outlier;
   const double eps = 1e-6;
+  const auto& c = t.chainage_m;
+  // A step a recording car makes between two rows: forward, at most a gap.
+  auto ordinary = [&](std::size_t a, std::size_t b) { return c[b] - c[a] > eps && c[b] - c[a] <= options.max_gap_m; };
+  // A row whose chainage is out of line with both neighbours, which are in line with each other
+  // (a mistyped 110000.00 for 104000.00): its position is unknown, so it is dropped. Without
+  // this, every row after a forward typo steps back from it and half a run would be dropped.
+  auto outlier = [&](std::size_t i) {
+    if (n < 3) return false;
+    if (i == 0) return c[1] < c[0] - options.max_gap_m && ordinary(1, 2);
+    if (i == n - 1) return c[i] < c[i - 1] - options.max_gap_m && ordinary(i - 2, i - 1);
+    return !ordinary(i - 1, i) && !ordinary(i, i + 1) && ordinary(i - 1, i + 1) &&
+           std::abs(c[i] - c[i - 1]) > options.max_gap_m;
+  };
+  bool listing = false;  // a row was dropped: `keep` lists the rows kept
   for (std::size_t i = 0; i < n; ++i) {
-    if (kept > 0) {
-      const std::size_t prev = keep.empty() ? kept - 1 : keep.back();
-      const double step = t.chainage_m[i] - t.chainage_m[prev];
-      if (std::abs(step) <= eps || step < 0) {
-        if (std::abs(step) <= eps) {
-          if (repeated++ == 0) first_repeat_line = line_of(i);
-        } else if (backward++ == 0) {
-          first_back_line = line_of(i);
-        }
-        if (keep.empty()) {  // the first row dropped: from now on, list the rows kept
-          keep.reserve(n);
-          for (std::size_t r = 0; r < kept; ++r) keep.push_back(r);
-        }
-        continue;
+    bool drop = false;
+    if (outlier(i)) {
+      if (outliers++ == 0)
+        first_outlier = fmt::format("line {}: {:.2f} m between {:.2f} and {:.2f} m", line_of(i), c[i],
+                                    c[i == 0 ? 1 : i - 1], c[i == n - 1 ? i - 1 : i + 1]);
+      drop = true;
+    } else if (kept > 0) {
+      const std::size_t prev = listing ? keep.back() : kept - 1;
+      const double step = c[i] - c[prev];
+      // A long step back is no odometer slip but two runs in one file or a chainage reset:
+      // dropping what follows would silently lose a stretch of track.
+      if (step < -options.max_step_back_m)
+        throw InputError(fmt::format("{}: line {}: chainage {:.2f} m steps {:.2f} m back from {:.2f} m (line {}), more "
+                                     "than max_step_back_m = {:g} m: two runs in one file, or a chainage reset? split "
+                                     "the file there, or raise the profile's [repair] max_step_back_m",
+                                     t.origin, line_of(i), c[i], -step, c[prev], line_of(prev),
+                                     options.max_step_back_m));
+      if (std::abs(step) <= eps) {
+        if (repeated++ == 0) first_repeat_line = line_of(i);
+        drop = true;
+      } else if (step < 0) {
+        if (backward++ == 0) first_back_line = line_of(i);
+        drop = true;
       }
     }
-    if (!keep.empty()) keep.push_back(i);
+    if (drop) {
+      if (!listing) {  // the first row dropped: from now on, list the rows kept
+        listing = true;
+        keep.reserve(n);
+        for (std::size_t r = 0; r < kept; ++r) keep.push_back(r);
+      }
+      continue;
+    }
+    if (listing) keep.push_back(i);
     ++kept;
   }
-  auto row = [&](std::size_t q) { return keep.empty() ? q : keep[q]; };
+  auto row = [&](std::size_t q) { return listing ? keep[q] : q; };
   auto chainage = [&](std::size_t q) { return t.chainage_m[row(q)]; };
   if (repeated)
     rec.repairs.push_back({"repeated_chainage", repeated,
                            fmt::format("rows with a repeated chainage dropped (first at line {})", first_repeat_line)});
+  if (outliers)
+    rec.repairs.push_back({"chainage_outlier", outliers,
+                           fmt::format("rows whose chainage is out of line with both neighbours dropped (first at {})",
+                                       first_outlier)});
   if (backward)
     rec.repairs.push_back({"chainage_step_back", backward,
                            fmt::format("rows stepping against the run direction dropped (first at line {})",

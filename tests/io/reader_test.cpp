@@ -144,6 +144,66 @@ TEST(Reader, RepeatedChainageAndBackwardStepsAreDropped) {
   EXPECT_EQ(kinds, 2);
 }
 
+// 0.25 m rows from `from` to `to` (exclusive), ll_left = the row's index / 100 in mm.
+std::string Rows(double from, double to, int* index) {
+  std::string out;
+  for (double x = from; x < to - 1e-9; x += 0.25) out += fmt::format("{:.2f},{:.2f}\n", x, 0.01 * (*index)++);
+  return out;
+}
+
+TEST(Reader, AMistypedChainageDropsItsRowOnlyNotTheRowsAfterIt) {
+  // 100-200 m with row 200 (line 202: 150.00 m) written 1500.00: before, every row after it
+  // stepped back from 1500 m and was dropped: half the run gone without an error.
+  int k = 0;
+  std::string csv = "chainage_m,ll_left_mm\n" + Rows(100, 150, &k);
+  csv += fmt::format("1500.00,{:.2f}\n", 0.01 * k++);
+  csv += Rows(150.25, 200, &k);
+  const auto rec = ReadCanonical(csv);
+  ASSERT_EQ(rec.segments.size(), 1u);
+  const auto& s = rec.segments[0];
+  EXPECT_DOUBLE_EQ(s.start_chainage_m, 100.0);
+  EXPECT_DOUBLE_EQ(s.end_chainage_m(), 199.75);
+  // 150 m itself is missing (its row is dropped): the grid interpolates it from 149.75 and 150.25 m.
+  ASSERT_EQ(s.size(), 400u);
+  EXPECT_NEAR(s.channels.at(Channel::kLlLeft)[399], 1e-5 * (k - 1), 1e-12);
+  bool named = false;
+  for (const auto& r : rec.repairs) {
+    EXPECT_NE(r.kind, "chainage_step_back") << r.detail;
+    if (r.kind == "chainage_outlier") {
+      EXPECT_EQ(r.count, 1);
+      named = r.detail.find("line 202: 1500.00 m between 149.75 and 150.25 m") != std::string::npos;
+      EXPECT_TRUE(named) << r.detail;
+    }
+  }
+  EXPECT_TRUE(named);
+  // The same typo backwards (15.00 for 150.00), and in the first and the last row.
+  k = 0;
+  csv = "chainage_m,ll_left_mm\n1000.00,0\n" + Rows(100.25, 150, &k) + "15.00,1\n" + Rows(150.25, 200, &k) + "20.00,0.9\n";
+  const auto both = ReadCanonical(csv);
+  ASSERT_EQ(both.segments.size(), 1u);
+  EXPECT_DOUBLE_EQ(both.segments[0].start_chainage_m, 100.25);
+  EXPECT_DOUBLE_EQ(both.segments[0].end_chainage_m(), 199.75);
+  long long dropped = 0;
+  for (const auto& r : both.repairs)
+    if (r.kind == "chainage_outlier") dropped = r.count;
+  EXPECT_EQ(dropped, 3);
+}
+
+TEST(Reader, ALongStepBackRefusesTheFileNamingBothLines) {
+  // Two runs in one file: 100-200 m, then 0-100 m again. Dropping the second half (as an
+  // odometer slip) would lose 100 m of track; the file is refused.
+  int k = 0;
+  const std::string csv = "chainage_m,ll_left_mm\n" + Rows(100, 200, &k) + Rows(0, 100, &k);
+  const auto msg = ExpectInputError(csv, CanonicalProfile());
+  EXPECT_NE(msg.find("bad.csv: line 402: chainage 0.00 m steps 199.75 m back from 199.75 m (line 401), more than "
+                     "max_step_back_m = 100 m"), std::string::npos) << msg;
+  // A slip within the limit is dropped as before.
+  k = 0;
+  const auto rec = ReadCanonical("chainage_m,ll_left_mm\n" + Rows(100, 200, &k) + Rows(190, 250, &k));
+  ASSERT_EQ(rec.segments.size(), 1u);
+  EXPECT_DOUBLE_EQ(rec.segments[0].end_chainage_m(), 249.75);
+}
+
 TEST(Reader, UnevenSpacingIsResampledLinearly) {
   // 0.5 m native spacing -> 0.25 m grid; a linear ramp must stay exactly linear.
   const auto rec = ReadCanonical("chainage_m,ll_left_mm\n0,0\n0.5,2\n1.0,4\n1.4,5.6\n2.0,8\n");

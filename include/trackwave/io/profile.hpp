@@ -43,6 +43,9 @@ struct RepairOptions {
   /// Mirror left/right and lateral signs of a run against the kilometre direction, because the
   /// recording car reports them in its own (vehicle) frame.
   bool vehicle_frame = true;
+  /// A step back longer than this refuses the file: no odometer slips that far; it is two runs
+  /// in one file or a chainage reset, and dropping what follows would lose track silently.
+  double max_step_back_m = 100.0;
   std::string Validate() const;  ///< empty when valid, else what is wrong
 };
 
