@@ -85,3 +85,7 @@ target_compile_definitions(input_messages_test PRIVATE TRACKWAVE_EXE="$<TARGET_F
 trackwave_test(near_edge_test SOURCES cli/near_edge_test.cpp LIBS nlohmann_json::nlohmann_json SQLiteCpp SQLite::SQLite3)
 add_dependencies(near_edge_test trackwave)
 target_compile_definitions(near_edge_test PRIVATE TRACKWAVE_EXE="$<TARGET_FILE:trackwave>")
+# Trends a track engineer can trust (session 10): maintenance steps, sensitive bands, bridged input.
+trackwave_test(trend_cli_test SOURCES cli/trend_cli_test.cpp LIBS trackwave::app nlohmann_json::nlohmann_json fmt::fmt)
+add_dependencies(trend_cli_test trackwave)
+target_compile_definitions(trend_cli_test PRIVATE TRACKWAVE_EXE="$<TARGET_FILE:trackwave>")

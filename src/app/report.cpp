@@ -131,8 +131,12 @@ report::ReportInput GatherReport(const store::Database& db, long long run_id, co
         req.metric = metric;
         const auto trend = ComputeTrend(db, req);
         if (trend.run_ids.size() < 2) continue;
-        for (const auto& s : trend.sections)
-          in.trends.push_back({metric, s.section_start_m, s.section_end_m, s.limit, s.values, s.fit});
+        for (const auto& s : trend.sections) {
+          std::vector<std::string> left_out;
+          for (const auto& l : s.left_out) left_out.push_back(fmt::format("run {} ({}) left out: {}", l.run_id, l.date, l.reason));
+          in.trends.push_back({metric, s.section_start_m, s.section_end_m, s.limit, s.values, s.fit, s.fit_from, s.drop_date,
+                               std::move(left_out)});
+        }
         if (metric != "long_wave_peak_mm")  // e.g. runs scored with another vehicle or direction
           for (const auto& w : trend.warnings) in.warnings.push_back("trend of " + metric + ": " + w);
       } catch (const InputError& e) {

@@ -21,7 +21,13 @@ nlohmann::ordered_json TrendJson(const app::TrendResult& t) {
   nlohmann::ordered_json sections = nlohmann::ordered_json::array();
   for (const auto& s : t.sections) {
     nlohmann::ordered_json values = nlohmann::ordered_json::array();
-    for (const auto& v : s.values) values.push_back({{"run_id", v.run_id}, {"date", v.date}, {"value", v.value}});
+    for (std::size_t k = 0; k < s.values.size(); ++k) {
+      const auto& v = s.values[k];
+      values.push_back({{"run_id", v.run_id}, {"date", v.date}, {"value", v.value}, {"in_fit", k >= s.fit_from}});
+    }
+    nlohmann::ordered_json left_out = nlohmann::ordered_json::array();
+    for (const auto& l : s.left_out)
+      left_out.push_back({{"run_id", l.run_id}, {"date", l.date}, {"value", NumberOrNull(l.value)}, {"reason", l.reason}});
     sections.push_back({{"section_start_m", s.section_start_m},
                         {"section_end_m", s.section_end_m},
                         {"metric", s.metric},
@@ -35,7 +41,12 @@ nlohmann::ordered_json TrendJson(const app::TrendResult& t) {
                         {"rate_standard_error_per_year", NumberOrNull(s.fit.rate_standard_error_per_year)},
                         {"projection_withheld", s.fit.projection_withheld.empty()
                                                     ? nlohmann::ordered_json()
-                                                    : nlohmann::ordered_json(s.fit.projection_withheld)}});
+                                                    : nlohmann::ordered_json(s.fit.projection_withheld)},
+                        // Session 10: the maintenance step and the runs left out.
+                        {"since_drop_date", s.drop_date ? nlohmann::ordered_json(*s.drop_date) : nlohmann::ordered_json()},
+                        {"fitted_runs", s.values.size() - s.fit_from},
+                        {"left_out", left_out},
+                        {"notes", s.notes}});
   }
   return {{"line", t.line}, {"track", t.track}, {"sections", sections}};
 }
@@ -74,12 +85,20 @@ int RunTrend(const std::vector<std::string>& args, Context& ctx) {
   }
   auto num = [](double v, const char* f) { return std::isfinite(v) ? fmt::format(fmt::runtime(f), v) : std::string(); };
   if (format == "csv") {
-    ctx.out << "section_start_m,section_end_m,metric,limit,run_id,date,value,rate_per_year,projected_date,status\n";
-    for (const auto& s : t.sections)
-      for (const auto& v : s.values)
-        ctx.out << fmt::format("{:.1f},{:.1f},{},{},{},{},{:.4f},{},{},{}\n", s.section_start_m, s.section_end_m, s.metric,
-                               num(s.limit, "{:g}"), v.run_id, v.date, v.value, num(s.fit.rate_per_year, "{:.4f}"),
-                               s.fit.projected_date.value_or(""), compare::ToString(s.fit.status));
+    // in_fit, since_drop and notes were added after the first ten columns (docs/commands.md#trend).
+    ctx.out << "section_start_m,section_end_m,metric,limit,run_id,date,value,rate_per_year,projected_date,status,"
+               "in_fit,since_drop,notes\n";
+    for (const auto& s : t.sections) {
+      std::string notes;
+      for (const auto& n : s.notes) notes += (notes.empty() ? "" : "; ") + n;
+      for (std::size_t k = 0; k < s.values.size(); ++k) {
+        const auto& v = s.values[k];
+        ctx.out << fmt::format("{:.1f},{:.1f},{},{},{},{},{:.4f},{},{},{},{},{},{}\n", s.section_start_m, s.section_end_m,
+                               s.metric, num(s.limit, "{:g}"), v.run_id, v.date, v.value, num(s.fit.rate_per_year, "{:.4f}"),
+                               s.fit.projected_date.value_or(""), compare::ToString(s.fit.status), k >= s.fit_from ? 1 : 0,
+                               s.drop_date.value_or(""), CsvField(notes));
+      }
+    }
     return 0;
   }
   ctx.out << fmt::format("line {} track {}: {} over {} run(s), {} sections of {:g} m (aligned chainage)\n", t.line,
@@ -101,10 +120,14 @@ int RunTrend(const std::vector<std::string>& args, Context& ctx) {
     if (!s.fit.projection_withheld.empty()) {
       reaches = "withheld: " + s.fit.projection_withheld;
       ++withheld;
+    } else if (s.drop_date) {
+      reaches += " (since the drop at " + *s.drop_date + ": maintenance?)";
     }
     ctx.out << fmt::format("  {:>10.0f}-{:<10.0f}   {:>4}   {:>6.2f}   {:>9}   {:>5}   {:<12}   {}\n", s.section_start_m,
                            s.section_end_m, s.values.size(), latest, num(s.fit.rate_per_year, "{:+.2f}"),
                            num(s.limit, "{:.2f}"), compare::ToString(s.fit.status), reaches);
+    for (const auto& l : s.left_out)
+      ctx.out << fmt::format("      run {} ({}) left out: {}\n", l.run_id, l.date, l.reason);
   }
   if (!vm.count("all")) ctx.out << fmt::format("  ({} of {} sections shown; --all for every one)\n", shown, t.sections.size());
   if (withheld > 0)

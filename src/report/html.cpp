@@ -286,13 +286,17 @@ std::string TrendCaption(const ReportTrend& t) {
   std::string rate = std::isfinite(t.fit.rate_per_year) ? fmt::format("{:+.2f}", t.fit.rate_per_year) : "-";
   if (std::isfinite(t.fit.rate_standard_error_per_year))
     rate += fmt::format(" &plusmn; {:.2f}", t.fit.rate_standard_error_per_year);
-  std::string s = fmt::format("{}: {} runs, rate {} {}/year: <b>{}</b>", Escape(t.metric), t.values.size(), rate, w.unit,
-                              compare::ToString(t.fit.status));
+  std::string s = fmt::format("{}: {} runs", Escape(t.metric), t.values.size());
+  if (t.drop_date)
+    s += fmt::format(", the last {} fitted since the drop at {} (maintenance?; the earlier runs in grey)",
+                     t.values.size() - t.fit_from, Escape(*t.drop_date));
+  s += fmt::format(", rate {} {}/year: <b>{}</b>", rate, w.unit, compare::ToString(t.fit.status));
   if (t.fit.status == compare::TrendStatus::kExceeded && t.fit.projected_date)
     s += ", at or above the " + w.limit + " since the run of " + Escape(*t.fit.projected_date);
   else if (t.fit.projected_date)
     s += ", projected to reach the " + w.limit + " on " + Escape(*t.fit.projected_date);
   if (!t.fit.projection_withheld.empty()) s += "; no projection: " + Escape(t.fit.projection_withheld);
+  for (const auto& n : t.notes) s += "; " + Escape(n);
   return s + ".";
 }
 
@@ -315,13 +319,22 @@ std::string TrendPlot(const ReportTrend& t, const std::string& id, int width) {
   p.XAxis("date", d0 - 15, end);
   p.XTickFormat([](double d) { return IsoDateFromDays(static_cast<long long>(std::llround(d))); });
   p.YAxis(w.axis, 0, 1.15 * vmax);
-  Series s{"measured (per run)", "#1f5fa8", days, vals, 1.6, false, true};
-  p.Add(s);
+  // The runs before a maintenance step in grey, apart from the fitted ones.
+  const std::size_t from = std::min(t.fit_from, days.size() - 1);
+  const auto split = static_cast<std::ptrdiff_t>(from);
+  if (from > 0)
+    p.Add(Series{"before the drop (not fitted)", "#9e9e9e", {days.begin(), days.begin() + split},
+                 {vals.begin(), vals.begin() + split}, 1.2, false, true});
+  p.Add(Series{from > 0 ? "measured since the drop" : "measured (per run)", "#1f5fa8", {days.begin() + split, days.end()},
+               {vals.begin() + split, vals.end()}, 1.6, false, true});
   if (std::isfinite(t.fit.rate_per_year) && std::isfinite(t.fit.value_at_last)) {
     auto at = [&](double d) { return t.fit.value_at_last + t.fit.rate_per_year * (d - d1) / 365.25; };
-    p.Add(Series{fmt::format("least squares, {:+.2f} {}/year", t.fit.rate_per_year, w.unit), "#555", {d0, end}, {at(d0), at(end)},
+    const double f0 = days[from];
+    p.Add(Series{fmt::format("least squares, {:+.2f} {}/year", t.fit.rate_per_year, w.unit), "#555", {f0, end}, {at(f0), at(end)},
                  1.0, true, false});
   }
+  if (t.drop_date)
+    p.Add(Rule{false, 0.5 * (days[from - 1] + days[from]), "#757575", "drop: maintenance?"});
   if (std::isfinite(t.limit))
     p.Add(Rule{true, t.limit, "#d32f2f", fmt::format("{} {:.2f} {}", w.limit, t.limit, w.unit)});
   if (std::isfinite(proj) && proj >= d0 - 15 && proj <= end)

@@ -2,6 +2,8 @@
 #pragma once
 /// Use case: the history of each section of a line and track across its analysed runs, on
 /// aligned chainage, with the degradation rate and the projected date of reaching the limit.
+#include <cstddef>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,14 +31,45 @@ struct TrendRequest {
   std::string metric = "long_wave_peak_mm";
 };
 
+/// A run that has a value in a section but is left out of the section's history, and why.
+struct TrendLeftOut {
+  long long run_id = 0;
+  std::string date;
+  double value = std::numeric_limits<double>::quiet_NaN();  ///< NaN when the run had no usable value
+  std::string reason;
+};
+
 struct TrendSection {
   double section_start_m = 0;  ///< aligned chainage
   double section_end_m = 0;
   std::string metric;
-  double limit = std::numeric_limits<double>::quiet_NaN();  ///< NaN = none
-  std::vector<compare::TrendSample> values;                  ///< by date
-  compare::TrendFit fit;
+  double limit = std::numeric_limits<double>::quiet_NaN();  ///< the latest run's; NaN = none
+  std::vector<compare::TrendSample> values;                  ///< the history, by date
+  /// values[fit_from...] enter the fit: the runs since the last maintenance step (0: all).
+  std::size_t fit_from = 0;
+  /// The date of the first run after the last maintenance step (the run that measured the drop).
+  std::optional<std::string> drop_date;
+  std::vector<TrendLeftOut> left_out;  ///< runs not comparable with the latest (band, limit, no usable input)
+  std::vector<std::string> notes;      ///< in words: the drop and the runs left out
+  compare::TrendFit fit;               ///< of values[fit_from...]
 };
+
+/// A maintenance step (tamping, lifting) between two consecutive runs of a section's history:
+/// a fall of more than kStepFraction of the earlier value and more than the floor
+/// StepFloor(metric, limit). Track geometry does not get better on its own, so a fall can only
+/// come from measurement or from maintenance; the thresholds lie well above what measurement
+/// repeatability gives (docs/commands.md#trend).
+constexpr double kStepFraction = 0.25;
+/// The floor of a step as a share of the metric's limit (a metric with a limit).
+constexpr double kStepFloorOfLimit = 0.2;
+/// The floor of a step of a metric without a limit (the D1-D3 standard deviations) [mm].
+constexpr double kStepFloorStdMm = 0.1;
+double StepFloor(const std::string& metric, double limit);
+
+/// The index of the first sample after the last maintenance step of `by_date` (samples sorted
+/// by date); 0 when there is none.
+std::size_t LastMaintenanceStep(const std::vector<compare::TrendSample>& by_date, const std::string& metric,
+                                double limit);
 
 struct TrendResult {
   std::string line;
@@ -50,9 +83,13 @@ struct TrendResult {
 /// stored correction (or as analysed, when its analysis was made on aligned chainage). A
 /// section takes, per run, the stored sections whose middle falls in it: the largest |peak|,
 /// and the root mean square of the standard deviations per rail; a stored section with less
-/// than 90 % valid samples is left out (for the acceleration: a section not scored, or with
-/// less than 90 % of its samples in the scored window). A run without the metric (no response
-/// scoring) is left out with a warning. Throws InputError when the
+/// than 90 % valid samples is left out (for the acceleration: a section not scored, with less
+/// than 90 % of its samples in the scored window, or whose driving geometry channels have
+/// less than 90 % valid samples or less than the analysis's minimum). A run without the metric
+/// (no response scoring) is left out with a warning. long_wave_peak_mm: a run whose peak was
+/// scored in another sensitive band or against another limit than the latest run's is left
+/// out of the section (TrendSection::left_out). The fit takes the runs since the last
+/// maintenance step (LastMaintenanceStep). Throws InputError when the
 /// line has no runs, or several tracks and no track was given; ConfigError for an unknown
 /// metric or section length.
 TrendResult ComputeTrend(const store::Database& db, const TrendRequest& request);

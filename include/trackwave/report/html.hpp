@@ -29,7 +29,10 @@ struct ReportTrend {
   double section_start_m = 0, section_end_m = 0;
   double limit = std::numeric_limits<double>::quiet_NaN();  ///< in the metric's unit
   std::vector<compare::TrendSample> values;
-  compare::TrendFit fit;
+  compare::TrendFit fit;  ///< of values[fit_from...]
+  std::size_t fit_from = 0;                ///< the first run since the last maintenance step
+  std::optional<std::string> drop_date;    ///< the date of that run, when there was a step
+  std::vector<std::string> notes;          ///< runs left out and why (app::TrendSection::notes)
 };
 
 /// The predicted carbody response of a vehicle run over the record (db/004_response_scoring.sql),
