@@ -85,3 +85,7 @@ target_compile_definitions(input_messages_test PRIVATE TRACKWAVE_EXE="$<TARGET_F
 trackwave_test(near_edge_test SOURCES cli/near_edge_test.cpp LIBS nlohmann_json::nlohmann_json SQLiteCpp SQLite::SQLite3)
 add_dependencies(near_edge_test trackwave)
 target_compile_definitions(near_edge_test PRIVATE TRACKWAVE_EXE="$<TARGET_FILE:trackwave>")
+# The query commands and opening a database (session 10).
+trackwave_test(query_commands_test SOURCES cli/query_commands_test.cpp LIBS SQLiteCpp SQLite::SQLite3)
+add_dependencies(query_commands_test trackwave)
+target_compile_definitions(query_commands_test PRIVATE TRACKWAVE_EXE="$<TARGET_FILE:trackwave>")

@@ -292,15 +292,22 @@ int RunFindings(const std::vector<std::string>& args, Context& ctx) {
     }
     ctx.out << nlohmann::json{{"findings", arr}}.dump(2) << "\n";
   } else if (format == "csv") {
+    // Each finding in its own unit: geometry findings in value_mm/limit_mm, response findings
+    // (carbody accelerations) in value_ms2/limit_ms2, the other pair empty (docs/commands.md).
     ctx.out << "id,run_id,line,kind,channel,band,section_start_m,section_end_m,chainage_m,value_mm,limit_mm,ratio,"
-               "severity,severity_name,speed_kmh,sensitive_wavelength_m\n";
+               "severity,severity_name,speed_kmh,sensitive_wavelength_m,value_ms2,limit_ms2\n";
     for (const auto& s : rows) {
       const auto& f = s.finding;
-      ctx.out << fmt::format("{},{},{},{},{},{},{:.1f},{:.1f},{:.2f},{:.3f},{:.3f},{:.3f},{},{},{:.1f},{}\n", s.id, s.run_id,
-                             CsvField(s.line), CsvField(f.kind), Info(f.channel).name, CsvField(f.band), f.section_start_m, f.section_end_m,
-                             f.chainage_m, units::MToMm(f.value_m), units::MToMm(f.limit_m), f.ratio, f.severity,
-                             scoring::SeverityName(f.severity), units::MsToKmh(f.speed_ms),
-                             std::isnan(f.sensitive_wavelength_m) ? std::string() : fmt::format("{:g}", f.sensitive_wavelength_m));
+      const bool acceleration = f.kind == "response";
+      const std::string mm = acceleration ? std::string(",")
+                                          : fmt::format("{:.3f},{:.3f}", units::MToMm(f.value_m), units::MToMm(f.limit_m));
+      const std::string ms2 = acceleration ? fmt::format("{:.4f},{:.4f}", f.value_m, f.limit_m) : std::string(",");
+      ctx.out << fmt::format("{},{},{},{},{},{},{:.1f},{:.1f},{:.2f},{},{:.3f},{},{},{:.1f},{},{}\n", s.id, s.run_id,
+                             CsvField(s.line), CsvField(f.kind), Info(f.channel).name, CsvField(f.band), f.section_start_m,
+                             f.section_end_m, f.chainage_m, mm, f.ratio, f.severity, scoring::SeverityName(f.severity),
+                             units::MsToKmh(f.speed_ms),
+                             std::isnan(f.sensitive_wavelength_m) ? std::string() : fmt::format("{:g}", f.sensitive_wavelength_m),
+                             ms2);
     }
   } else {
     ctx.out << fmt::format("{} findings in {}\n", rows.size(), db.path());
