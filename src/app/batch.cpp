@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>  // renameat2
 
 #include <algorithm>
 #include <chrono>
@@ -75,16 +76,32 @@ bool IsFileError(const std::exception& e) {
          dynamic_cast<const NumericalError*>(&e);
 }
 
-// Moves `from` into directory `to_dir` under its own name, replacing a file of that name.
-// Across file systems: copy under a temporary name, fsync, rename, then remove the original.
-// The directories are not synced: a move lost to a power cut leaves the file in the inbox,
-// where the next batch finds it stored (its hash) and moves it again.
-void MoveInto(const fs::path& from, const fs::path& to_dir) {
-  const fs::path to = to_dir / from.filename();
-  std::error_code ec;
+// Renames `from` to `to` unless `to` exists (RENAME_NOREPLACE: atomic, so nothing is ever
+// replaced); on a file system without it, checks first (the batch lock keeps other batches out).
+void RenameNoReplace(const fs::path& from, const fs::path& to, std::error_code& ec) {
+  ec.clear();
+  if (::renameat2(AT_FDCWD, from.c_str(), AT_FDCWD, to.c_str(), RENAME_NOREPLACE) == 0) return;
+  if (errno != EINVAL && errno != ENOSYS) {
+    ec.assign(errno, std::generic_category());
+    return;
+  }
+  std::error_code status_ec;
+  if (fs::exists(fs::symlink_status(to, status_ec))) {
+    ec = std::make_error_code(std::errc::file_exists);
+    return;
+  }
   fs::rename(from, to, ec);
+}
+
+// Moves `from` to `to` (a FreeName). Across file systems: copy under a temporary name, fsync,
+// rename, then remove the original. The directories are not synced: a move lost to a power cut
+// leaves the file in the inbox, where the next batch finds it stored (its hash) and moves it
+// again.
+void MoveTo(const fs::path& from, const fs::path& to) {
+  std::error_code ec;
+  RenameNoReplace(from, to, ec);
   if (ec == std::errc::cross_device_link) {
-    const fs::path tmp = to_dir / ("." + from.filename().string() + ".part");
+    const fs::path tmp = to.parent_path() / ("." + to.filename().string() + ".part");
     fs::copy_file(from, tmp, fs::copy_options::overwrite_existing, ec);
     if (!ec) {
       const int fd = ::open(tmp.c_str(), O_RDONLY | O_CLOEXEC);
@@ -92,17 +109,29 @@ void MoveInto(const fs::path& from, const fs::path& to_dir) {
         ::fsync(fd);
         ::close(fd);
       }
-      fs::rename(tmp, to, ec);
+      RenameNoReplace(tmp, to, ec);
+      if (ec) {
+        std::error_code ignored;
+        fs::remove(tmp, ignored);
+      }
     }
     if (!ec) fs::remove(from, ec);
   }
+  if (ec == std::errc::file_exists)
+    throw StorageError(fmt::format("{}: cannot move to {}: a file of that name appeared during the batch (it stays in "
+                                   "the inbox; the next batch moves it)",
+                                   from.string(), to.string()));
   if (ec)
-    throw StorageError(fmt::format("{}: cannot move into {}: {}", from.string(), to_dir.string(), ec.message()));
+    throw StorageError(fmt::format("{}: cannot move into {} (as {}): {}", from.string(), to.parent_path().string(),
+                                   to.filename().string(), ec.message()));
 }
 
-void WriteReason(const fs::path& quarantine, const fs::path& file, const std::string& reason) {
-  const fs::path out = quarantine / (file.filename().string() + ".reason.txt");
-  const fs::path tmp = quarantine / ("." + file.filename().string() + ".reason.part");
+// The reason file beside quarantined file `moved_to`, written before the file is moved there.
+fs::path ReasonFile(const fs::path& moved_to) { return moved_to.string() + ".reason.txt"; }
+
+void WriteReason(const fs::path& moved_to, const std::string& reason) {
+  const fs::path out = ReasonFile(moved_to);
+  const fs::path tmp = moved_to.parent_path() / ("." + moved_to.filename().string() + ".reason.part");
   {
     std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
     f << "trackwave: error: " << reason << "\n";
@@ -110,8 +139,14 @@ void WriteReason(const fs::path& quarantine, const fs::path& file, const std::st
     if (!f) throw StorageError(fmt::format("{}: cannot write", tmp.string()));
   }
   std::error_code ec;
-  fs::rename(tmp, out, ec);
+  fs::rename(tmp, out, ec);  // replaces the reason a killed batch wrote for the same move
   if (ec) throw StorageError(fmt::format("{}: cannot write: {}", out.string(), ec.message()));
+}
+
+// A quarantine reason names the file, as every error of ingest does; one from the analysis
+// (a threshold table without the run's speed, say) gets the file's path in front.
+std::string NamingTheFile(const std::string& path, const std::string& reason) {
+  return reason.find(path) == std::string::npos ? path + ": " + reason : reason;
 }
 
 // The run's reference (DefaultReference), none when the run has no line name.
@@ -162,8 +197,7 @@ std::optional<compare::ChainageCorrection> AlignToReference(store::Database& db,
 // their runs stored, moves them.
 class Settler {
  public:
-  Settler(std::string db_path, fs::path done)
-      : db_path_(std::move(db_path)), done_(std::move(done)), thread_([this] { Run(); }) {}
+  explicit Settler(std::string db_path) : db_path_(std::move(db_path)), thread_([this] { Run(); }) {}
   ~Settler() {
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -175,11 +209,11 @@ class Settler {
   Settler(const Settler&) = delete;
   Settler& operator=(const Settler&) = delete;
 
-  /// `file`'s transaction has committed: sync, move and checkpoint it.
-  void Committed(std::string file) {
+  /// `file`'s transaction has committed: sync, move it to `to` and checkpoint.
+  void Committed(std::string file, fs::path to) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      queue_.push_back(std::move(file));
+      queue_.emplace_back(std::move(file), std::move(to));
     }
     wake_.notify_all();
   }
@@ -200,7 +234,7 @@ class Settler {
     std::unique_ptr<store::Database> db;
     bool checkpoints = true;
     for (;;) {
-      std::deque<std::string> files;
+      std::deque<std::pair<std::string, fs::path>> files;
       {
         std::unique_lock<std::mutex> lock(mutex_);
         busy_ = false;
@@ -212,7 +246,7 @@ class Settler {
       }
       try {
         store::Database::SyncWal(db_path_);  // one sync for every file committed so far
-        for (const auto& f : files) MoveInto(f, done_);
+        for (const auto& [from, to] : files) MoveTo(from, to);
         trace::Mark("files settled");
       } catch (...) {
         std::lock_guard<std::mutex> lock(mutex_);
@@ -236,10 +270,9 @@ class Settler {
   }
 
   const std::string db_path_;
-  const fs::path done_;
   std::mutex mutex_;
   std::condition_variable wake_, idle_;
-  std::deque<std::string> queue_;
+  std::deque<std::pair<std::string, fs::path>> queue_;
   bool busy_ = true, stop_ = false;
   std::exception_ptr error_;
   std::thread thread_;  // last: it starts once the members it uses exist
@@ -676,6 +709,10 @@ class Pipeline : public core::LoopHelpers {
   std::vector<std::thread> workers_;
 };
 
+bool Renamed(const BatchFile& f) {
+  return !f.moved_to.empty() && fs::path(f.moved_to).filename() != fs::path(f.file).filename();
+}
+
 int BatchSummary::Count(BatchStatus s) const {
   return static_cast<int>(std::count_if(files.begin(), files.end(), [s](const BatchFile& f) { return f.status == s; }));
 }
@@ -690,7 +727,9 @@ std::array<int, 4> BatchSummary::Findings() const {
 std::string BatchSummary::Json() const {
   nlohmann::json quarantined = nlohmann::json::array(), runs = nlohmann::json::array();
   for (const auto& f : files) {
-    if (f.status == BatchStatus::kQuarantined) quarantined.push_back({{"file", f.file}, {"reason", f.reason}});
+    if (f.status == BatchStatus::kQuarantined)
+      quarantined.push_back(
+          {{"file", f.file}, {"reason", f.reason}, {"moved_to", f.moved_to}, {"reason_file", f.reason_file}});
     if (f.status == BatchStatus::kIngested) runs.push_back(f.run_id);
   }
   const auto n = Findings();
@@ -709,9 +748,26 @@ std::string BatchSummary::Json() const {
                         {"run_id", f.run_id ? nlohmann::json(f.run_id) : nlohmann::json(nullptr)},
                         {"reason", f.reason.empty() ? nlohmann::json(nullptr) : nlohmann::json(f.reason)},
                         {"warnings", f.warnings}, {"bands", BandsJson(f.bands)}, {"notes", f.notes},
-                        {"report", f.report.empty() ? nlohmann::json(nullptr) : nlohmann::json(f.report)}});
+                        {"report", f.report.empty() ? nlohmann::json(nullptr) : nlohmann::json(f.report)},
+                        {"moved_to", f.moved_to.empty() ? nlohmann::json(nullptr) : nlohmann::json(f.moved_to)},
+                        {"reason_file", f.reason_file.empty() ? nlohmann::json(nullptr) : nlohmann::json(f.reason_file)},
+                        {"renamed", Renamed(f)}});
   j["per_file"] = per_file;
   return j.dump(2);
+}
+
+std::string FreeName(const std::string& dir, const std::string& file,
+                     const std::function<bool(const std::string&)>& promised) {
+  const fs::path name = fs::path(file).filename();
+  const std::string stem = name.stem().string(), ext = name.extension().string();
+  for (long n = 1; n <= 1000000; ++n) {
+    const fs::path candidate = fs::path(dir) / (n == 1 ? name.string() : fmt::format("{}.{}{}", stem, n, ext));
+    std::error_code ec;
+    const auto status = fs::symlink_status(candidate, ec);  // a dangling link counts as taken
+    if (fs::exists(status) || (promised && promised(candidate.string()))) continue;
+    return candidate.string();  // (an error here, e.g. a name too long: the move reports it)
+  }
+  throw StorageError(fmt::format("{}: no free name for {} (a million taken)", dir, name.string()));
 }
 
 std::vector<std::string> InboxFiles(const std::string& inbox) {
@@ -765,10 +821,14 @@ BatchSummary ProcessInbox(store::Database& db, const BatchOptions& options, Inbo
   std::optional<Settler> settler;
   if (files.size() > 1) {
     db.DisableAutoCheckpoint();
-    settler.emplace(db.path(), options.done);
+    settler.emplace(db.path());
   } else {
     db.RequireDurableCommits();
   }
+
+  // The paths chosen for files the settler has not moved yet: no later file may take them.
+  std::unordered_set<std::string> promised_to;
+  const auto promised = [&](const std::string& path) { return promised_to.count(path) > 0; };
 
   BatchSummary summary;
   for (std::size_t k = 0; k < files.size(); ++k) {
@@ -894,11 +954,15 @@ BatchSummary ProcessInbox(store::Database& db, const BatchOptions& options, Inbo
     }
     if (!c.error.empty()) {
       out.status = BatchStatus::kQuarantined;
-      out.reason = c.error;
+      out.reason = NamingTheFile(c.path, c.error);
       // The reason first: a batch killed between the two leaves the file in the inbox, and
-      // the next one writes the reason again.
-      WriteReason(options.quarantine, c.path, c.error);
-      MoveInto(c.path, options.quarantine);
+      // the next one writes the reason again, under the same name (the free name is the data
+      // file's, which was not moved).
+      const fs::path to = FreeName(options.quarantine, c.path, promised);
+      WriteReason(to, out.reason);
+      MoveTo(c.path, to);
+      out.moved_to = to.string();
+      out.reason_file = ReasonFile(to).string();
     } else {
       // The report reads the committed run; one that cannot be written is a note (the run is
       // stored: `trackwave report --run ID` writes it later).
@@ -910,8 +974,14 @@ BatchSummary ProcessInbox(store::Database& db, const BatchOptions& options, Inbo
           out.notes.push_back(fmt::format("no report: {}", e.what()));
         }
       }
-      if (settler) settler->Committed(c.path);
-      else MoveInto(c.path, options.done);
+      const fs::path to = FreeName(options.done, c.path, promised);
+      out.moved_to = to.string();
+      if (settler) {
+        promised_to.insert(out.moved_to);  // not there until the settler has moved it
+        settler->Committed(c.path, to);
+      } else {
+        MoveTo(c.path, to);
+      }
     }
     trace::Mark("file handed on");
     if (progress) progress(k, files.size(), out);

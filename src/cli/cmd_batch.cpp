@@ -3,7 +3,12 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
+#include <ostream>
 #include <thread>
 
 #include "common.hpp"
@@ -17,6 +22,54 @@
 namespace trackwave::cli {
 
 namespace fs = std::filesystem;
+
+namespace {
+
+// A file's lines in the table output: what became of it, then (indented) what ingest and the
+// analysis said of it and, when a file of its name was there, where it went instead.
+void PrintFileLines(std::ostream& out, const app::BatchFile& f) {
+  const std::string name = fs::path(f.file).filename().string();
+  const bool renamed = app::Renamed(f);
+  switch (f.status) {
+    case app::BatchStatus::kIngested:
+      out << fmt::format("{}: run {}, {} urgent, {} action, {} watch\n", name, f.run_id, f.findings[3], f.findings[2],
+                         f.findings[1]);
+      // As ingest says it: the bands the run does not fully resolve, then its warnings.
+      if (const auto lacking = app::UnresolvedBands(f.bands); !lacking.empty())
+        out << fmt::format("  bands: {}\n", fmt::join(lacking, ", "));
+      for (const auto& w : f.warnings) out << "  warning: " << w << "\n";
+      if (!f.report.empty()) out << "  report: " << f.report << "\n";
+      for (const auto& note : f.notes) out << "  note: " << note << "\n";
+      break;
+    case app::BatchStatus::kDuplicate:
+      out << fmt::format("{}: already stored as run {}\n", name, f.run_id);
+      break;
+    case app::BatchStatus::kQuarantined:
+      if (renamed)
+        out << fmt::format("{}: quarantined as {} ({})\n", name, f.moved_to, f.reason_file);
+      else
+        out << fmt::format("{}: quarantined ({})\n", name, f.reason_file);
+      return;
+  }
+  if (renamed)
+    out << fmt::format("  moved to: {} ({} was taken)\n", f.moved_to,
+                       (fs::path(f.moved_to).parent_path() / name).string());
+}
+
+// --summary F is written after the batch: whether it can be is checked before, with the other
+// options (a directory that does not exist, or cannot be written, is a usage error).
+void CheckSummaryPath(const std::string& path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw UsageError(fmt::format("--summary {}: is a directory", path));
+  const fs::path parent = fs::path(path).parent_path().empty() ? fs::path(".") : fs::path(path).parent_path();
+  if (!fs::is_directory(parent, ec)) throw UsageError(fmt::format("--summary {}: no such directory {}", path, parent.string()));
+  if (::access(parent.c_str(), W_OK | X_OK) != 0)
+    throw UsageError(fmt::format("--summary {}: cannot write in {}: {}", path, parent.string(), std::strerror(errno)));
+  if (fs::exists(path, ec) && ::access(path.c_str(), W_OK) != 0)
+    throw UsageError(fmt::format("--summary {}: cannot be replaced: {}", path, std::strerror(errno)));
+}
+
+}  // namespace
 
 int RunBatch(const std::vector<std::string>& args, Context& ctx) {
   const CommandSpec spec{
@@ -73,6 +126,7 @@ int RunBatch(const std::vector<std::string>& args, Context& ctx) {
       throw UsageError(fmt::format("{} {}: must not be the inbox", name, dir));
     if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) throw UsageError(fmt::format("{} {}: not a directory", name, dir));
   }
+  if (vm.count("summary")) CheckSummaryPath(vm["summary"].as<std::string>());
   if (vm.count("profile-map")) options.profile_map = app::LoadProfileMap(vm["profile-map"].as<std::string>());
 
   const std::string db_path = vm["db"].as<std::string>();
@@ -106,6 +160,8 @@ int RunBatch(const std::vector<std::string>& args, Context& ctx) {
   }
 
   trace::Mark("plan made");
+  // Each file's lines as soon as it is done, flushed: a batch stopped by a signal (systemd,
+  // cron) leaves in its log every file it stored or moved.
   const auto summary = app::ProcessInbox(db, options, prefetch, [&](std::size_t k, std::size_t n, const app::BatchFile& f) {
     ctx.Progress(fmt::format("[{}/{}] {}", k + 1, n, fs::path(f.file).filename().string()));
     if (f.status == app::BatchStatus::kQuarantined) {
@@ -114,45 +170,30 @@ int RunBatch(const std::vector<std::string>& args, Context& ctx) {
     }
     if (!f.warnings.empty()) ctx.ProgressDone();
     for (const auto& w : f.warnings) ctx.err << fmt::format("trackwave: warning: {}: {}\n", f.file, w);
+    if (format == "table") {
+      ctx.ProgressDone();
+      PrintFileLines(ctx.out, f);
+    }
+    ctx.out.flush();
+    ctx.err.flush();
   });
   ctx.ProgressDone();
   const std::string json = summary.Json();
-  if (vm.count("summary")) {
-    OutputFile file(vm["summary"].as<std::string>());
-    file.stream() << json << "\n";
-    file.Commit();
-  }
   if (format == "json") {
     ctx.out << json << "\n";
   } else {
-    for (const auto& f : summary.files) {
-      const std::string name = fs::path(f.file).filename().string();
-      switch (f.status) {
-        case app::BatchStatus::kIngested:
-          ctx.out << fmt::format("{}: run {}, {} urgent, {} action, {} watch\n", name, f.run_id, f.findings[3],
-                                 f.findings[2], f.findings[1]);
-          // As ingest says it: the bands the run does not fully resolve, then its warnings.
-          if (const auto lacking = app::UnresolvedBands(f.bands); !lacking.empty())
-            ctx.out << fmt::format("  bands: {}\n", fmt::join(lacking, ", "));
-          for (const auto& w : f.warnings) ctx.out << "  warning: " << w << "\n";
-          if (!f.report.empty()) ctx.out << "  report: " << f.report << "\n";
-          for (const auto& note : f.notes) ctx.out << "  note: " << note << "\n";
-          break;
-        case app::BatchStatus::kDuplicate:
-          ctx.out << fmt::format("{}: already stored as run {}\n", name, f.run_id);
-          break;
-        case app::BatchStatus::kQuarantined:
-          ctx.out << fmt::format("{}: quarantined ({})\n", name,
-                                 (fs::path(options.quarantine) / (name + ".reason.txt")).string());
-          break;
-      }
-    }
     const auto n = summary.Findings();
     ctx.out << fmt::format("{} files: {} ingested, {} duplicates, {} quarantined; findings: {} urgent, {} action, {} "
                            "watch; {:.2f} s\n",
                            summary.files.size(), summary.Count(app::BatchStatus::kIngested),
                            summary.Count(app::BatchStatus::kDuplicate), summary.Count(app::BatchStatus::kQuarantined),
                            n[3], n[2], n[1], summary.seconds);
+  }
+  ctx.out.flush();
+  if (vm.count("summary")) {  // its directory was checked before the batch; a failure now is the disk's
+    OutputFile file(vm["summary"].as<std::string>());
+    file.stream() << json << "\n";
+    file.Commit();
   }
   return summary.Count(app::BatchStatus::kQuarantined) ? 1 : 0;
 }

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <tuple>
 #include <sstream>
@@ -130,6 +131,9 @@ TEST_F(Batch, AFileWhoseAnalysisFailsIsQuarantinedAndTheOthersStoredWithAnyJobCo
     EXPECT_EQ(s.files[1].status, BatchStatus::kQuarantined);
     EXPECT_EQ(s.files[2].status, BatchStatus::kIngested);
     EXPECT_NE(s.files[1].reason.find("600 km/h"), std::string::npos) << s.files[1].reason;
+    // Named like every other reason: the file first.
+    EXPECT_EQ(s.files[1].reason.rfind((dir_ / "inbox" / "b_fast.csv").string() + ": ", 0), 0u) << s.files[1].reason;
+    EXPECT_NE(Slurp(dir_ / "quarantine" / "b_fast.csv.reason.txt").find("b_fast.csv: "), std::string::npos);
     EXPECT_EQ(s.files[1].run_id, 0);
     EXPECT_EQ(s.files[0].run_id, 1);
     EXPECT_EQ(s.files[2].run_id, 2);  // the failed file's run was rolled back: no gap
@@ -144,31 +148,124 @@ TEST_F(Batch, AFileWhoseAnalysisFailsIsQuarantinedAndTheOthersStoredWithAnyJobCo
 // fails stops the batch with the error on the caller's thread, the file (stored) stays in the
 // inbox, and the next batch finds it stored and moves it: each file stored once.
 TEST_F(Batch, AMoveThatFailsStopsTheBatchAndTheNextOneMovesWhatIsStored) {
+  // b's name is as long as a name can be (255 bytes): with done/ holding a directory of that
+  // name, its free name (NAME.2.csv) is too long, and the move fails.
+  const std::string b = "b_" + std::string(249, 'r') + ".csv";
   Track("a_run.csv", 1.0, 10000);
-  Track("b_run.csv", 2.0, 20000);
+  Track(b, 2.0, 20000);
   Track("c_run.csv", 3.0, 30000);
-  fs::create_directories(dir_ / "done" / "b_run.csv" / "x");  // a directory where b_run.csv goes
+  fs::create_directories(dir_ / "done" / b / "x");  // a directory where b goes
   {
     store::Database db(Db());
     Plan(db);
     options_.jobs = 2;
     try {
       ProcessInbox(db, options_);
-      FAIL() << "expected the move of b_run.csv to fail";
+      FAIL() << "expected the move of " << b << " to fail";
     } catch (const StorageError& e) {
-      EXPECT_NE(std::string(e.what()).find("b_run.csv: cannot move into"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(b + ": cannot move into"), std::string::npos) << e.what();
     }
   }
   EXPECT_TRUE(fs::exists(dir_ / "done" / "a_run.csv"));
-  EXPECT_TRUE(fs::exists(dir_ / "inbox" / "b_run.csv"));
-  fs::remove_all(dir_ / "done" / "b_run.csv");
+  EXPECT_TRUE(fs::exists(dir_ / "inbox" / b));
+  fs::remove_all(dir_ / "done" / b);
   store::Database db(Db());
   Plan(db);
   const auto s = ProcessInbox(db, options_);
   EXPECT_EQ(s.Count(BatchStatus::kQuarantined), 0);
-  EXPECT_EQ(db.ListRuns().size(), 3u);  // b_run (and c_run if it was committed) not stored twice
-  for (const char* f : {"a_run.csv", "b_run.csv", "c_run.csv"}) EXPECT_TRUE(fs::exists(dir_ / "done" / f)) << f;
+  EXPECT_EQ(db.ListRuns().size(), 3u);  // b (and c_run if it was committed) not stored twice
+  for (const std::string f : {std::string("a_run.csv"), b, std::string("c_run.csv")})
+    EXPECT_TRUE(fs::exists(dir_ / "done" / f)) << f;
   EXPECT_TRUE(fs::is_empty(dir_ / "inbox"));
+}
+
+TEST_F(Batch, AFreeNameKeepsTheExtensionAndSkipsWhatIsTakenOrPromised) {
+  const fs::path d = dir_ / "d";
+  fs::create_directories(d);
+  const std::string in = (dir_ / "inbox" / "export.csv").string();
+  EXPECT_EQ(FreeName(d.string(), in), (d / "export.csv").string());
+  Write(d / "export.csv", "x");
+  EXPECT_EQ(FreeName(d.string(), in), (d / "export.2.csv").string());
+  fs::create_directories(d / "export.2.csv");                    // a directory is taken too
+  fs::create_symlink(d / "nowhere", d / "export.3.csv");        // and a dangling link
+  const auto promised = [&](const std::string& p) { return p == (d / "export.4.csv").string(); };
+  EXPECT_EQ(FreeName(d.string(), in, promised), (d / "export.5.csv").string());
+  Write(d / "README", "x");
+  EXPECT_EQ(FreeName(d.string(), (dir_ / "README").string()), (d / "README.2").string());
+  Write(d / "a.tar.gz", "x");
+  EXPECT_EQ(FreeName(d.string(), "in/a.tar.gz"), (d / "a.tar.2.gz").string());
+}
+
+// Night 2 brings files named like night 1's: nothing in done/ or quarantine/ is replaced (the
+// only copy of an export; "rebuild the database from done/" needs every one), each goes to the
+// first free name, its reason named after it, and the summary says where.
+TEST_F(Batch, SameNamedFilesOfALaterBatchNeverReplaceEarlierOnes) {
+  const std::string bad1 = "chainage_m,ll_left_mm\n0,1\n0.25,2\nkm12,3\n";
+  const std::string bad2 = "chainage_m,ll_left_mm\n0,1\nkm9,2\n";
+  for (int jobs : {1, 2}) {
+    SCOPED_TRACE(::testing::Message() << "--jobs " << jobs);
+    fs::remove_all(dir_);
+    SetUp();
+    options_.jobs = jobs;
+    store::Database db(Db());
+    Plan(db);
+    Track("export.csv", 1.0, 10000);
+    Write(dir_ / "inbox" / "bad.csv", bad1);
+    ProcessInbox(db, options_);
+    const std::string first = Slurp(dir_ / "done" / "export.csv");
+    const std::string reason1 = Slurp(dir_ / "quarantine" / "bad.csv.reason.txt");
+    // Night 2: the same names; and export.2.csv, which comes first (name order) and takes
+    // the free name export.csv would have had, so export.csv goes to export.3.csv.
+    Track("export.csv", 2.0, 20000);
+    Track("export.2.csv", 3.0, 30000);
+    Write(dir_ / "inbox" / "bad.csv", bad2);
+    const std::string second = Slurp(dir_ / "inbox" / "export.csv");
+    const auto s = ProcessInbox(db, options_);
+    ASSERT_EQ(s.files.size(), 3u);
+    EXPECT_EQ(s.Count(BatchStatus::kIngested), 2);
+    EXPECT_EQ(Slurp(dir_ / "done" / "export.csv"), first);  // night 1's, untouched
+    EXPECT_EQ(Slurp(dir_ / "done" / "export.3.csv"), second);
+    EXPECT_TRUE(fs::exists(dir_ / "done" / "export.2.csv"));
+    EXPECT_EQ(Slurp(dir_ / "quarantine" / "bad.csv"), bad1);
+    EXPECT_EQ(Slurp(dir_ / "quarantine" / "bad.csv.reason.txt"), reason1);
+    EXPECT_EQ(Slurp(dir_ / "quarantine" / "bad.2.csv"), bad2);
+    EXPECT_NE(Slurp(dir_ / "quarantine" / "bad.2.csv.reason.txt").find("bad.csv: line 3"), std::string::npos);
+    EXPECT_TRUE(fs::is_empty(dir_ / "inbox"));
+    // Where each went, in the summary (files in name order: bad, export.2, export).
+    EXPECT_EQ(s.files[0].moved_to, (dir_ / "quarantine" / "bad.2.csv").string());
+    EXPECT_EQ(s.files[0].reason_file, (dir_ / "quarantine" / "bad.2.csv.reason.txt").string());
+    EXPECT_TRUE(Renamed(s.files[0]));
+    EXPECT_EQ(s.files[1].moved_to, (dir_ / "done" / "export.2.csv").string());
+    EXPECT_FALSE(Renamed(s.files[1]));
+    EXPECT_EQ(s.files[2].moved_to, (dir_ / "done" / "export.3.csv").string());
+    EXPECT_TRUE(Renamed(s.files[2]));
+    const auto j = nlohmann::json::parse(s.Json());
+    EXPECT_EQ(j["quarantined"][0]["moved_to"], (dir_ / "quarantine" / "bad.2.csv").string());
+    EXPECT_EQ(j["quarantined"][0]["reason_file"], (dir_ / "quarantine" / "bad.2.csv.reason.txt").string());
+    EXPECT_EQ(j["per_file"][2]["moved_to"], (dir_ / "done" / "export.3.csv").string());
+    EXPECT_EQ(j["per_file"][2]["renamed"], true);
+    EXPECT_EQ(j["per_file"][1]["renamed"], false);
+  }
+}
+
+// A batch killed after writing a reason but before moving its file leaves the file in the inbox
+// and the reason in quarantine/: the next batch picks the same free name (the data file's) and
+// writes the reason again, so no orphan reason or extra number is left.
+TEST_F(Batch, AReasonLeftByAKilledBatchIsWrittenAgainUnderTheSameName) {
+  fs::create_directories(dir_ / "quarantine");
+  Write(dir_ / "quarantine" / "bad.csv", "night 1");
+  Write(dir_ / "quarantine" / "bad.csv.reason.txt", "trackwave: error: night 1\n");
+  Write(dir_ / "quarantine" / "bad.2.csv.reason.txt", "trackwave: error: half done\n");  // the killed batch's
+  Write(dir_ / "inbox" / "bad.csv", "chainage_m,ll_left_mm\n0,1\n0.25,2\nkm12,3\n");
+  store::Database db(Db());
+  Plan(db);
+  const auto s = ProcessInbox(db, options_);
+  ASSERT_EQ(s.files.size(), 1u);
+  EXPECT_EQ(s.files[0].moved_to, (dir_ / "quarantine" / "bad.2.csv").string());
+  EXPECT_NE(Slurp(dir_ / "quarantine" / "bad.2.csv.reason.txt").find("line 4"), std::string::npos);
+  EXPECT_EQ(Slurp(dir_ / "quarantine" / "bad.csv"), "night 1");
+  EXPECT_FALSE(fs::exists(dir_ / "quarantine" / "bad.3.csv"));
+  EXPECT_FALSE(fs::exists(dir_ / "quarantine" / "bad.3.csv.reason.txt"));
 }
 
 TEST_F(Batch, ARerunAddsNothingAndTheJobCountChangesNothing) {

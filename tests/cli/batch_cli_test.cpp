@@ -185,6 +185,94 @@ TEST_F(BatchCli, KilledAtAnyMomentTheNextBatchFinishesTheWork) {
   EXPECT_EQ(db.execAndGet("SELECT COUNT(*) FROM runs").getInt(), 8);
 }
 
+// stdout to a file is block-buffered: each file's lines are flushed as it is done, so a batch
+// stopped by SIGTERM (systemd stop, cron) keeps in its log the lines of the files it stored.
+// The first file is small, the second 400 km long: its line must appear while the batch still
+// works on the second (before, every line came at the end, and the kill lost them all).
+TEST_F(BatchCli, AKilledBatchKeepsTheLinesOfTheFilesItFinished) {
+  Track("a.csv", 1.0, 10000);
+  {
+    constexpr double kPi = 3.14159265358979323846;
+    std::ofstream s(dir_ / "inbox" / "b.csv", std::ios::binary);
+    s << "chainage_m,ll_left_mm,ll_right_mm,al_left_mm,al_right_mm,speed_kmh\n";
+    s.setf(std::ios::fixed);
+    s.precision(2);
+    for (int i = 0; i < 1600000; ++i) {
+      const double x = 20000.0 + 0.25 * i;
+      s << x << ',' << std::sin(2 * kPi * x / 110.0) << ',' << 0.4 * std::sin(2 * kPi * x / 47.0) << ','
+        << 0.3 * std::cos(2 * kPi * x / 63.0) << ',' << 0.2 * std::sin(2 * kPi * x / 31.0) << ",300\n";
+    }
+  }
+  const std::string args = "batch" + Dirs() + " --thresholds sample_data/thresholds_paper_table3.csv --line-speed-kmh 300 --jobs 1";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", Command(args).c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  bool seen_while_running = false;
+  int status = 0;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (Out().find("a.csv: run 1,") != std::string::npos) {
+      seen_while_running = waitpid(pid, &status, WNOHANG) == 0;
+      break;
+    }
+    if (waitpid(pid, &status, WNOHANG) == pid) break;  // ended before its first line showed
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  if (seen_while_running) {
+    kill(pid, SIGTERM);
+    waitpid(pid, &status, 0);
+    EXPECT_TRUE(WIFSIGNALED(status));
+  }
+  EXPECT_TRUE(seen_while_running) << "the first file's line came only when the batch ended:\n" << Out();
+  EXPECT_NE(Out().find("a.csv: run 1,"), std::string::npos) << Out();
+  EXPECT_TRUE(fs::exists(dir_ / "inbox" / "b.csv"));  // killed while working on it
+}
+
+// --summary is checked with the other options: a path that cannot be written is a usage error
+// before anything is read or moved (it used to be found after the whole batch).
+TEST_F(BatchCli, AnUnwritableSummaryIsRefusedBeforeTheBatch) {
+  Track("a.csv", 1.0, 10000);
+  const std::string base = "batch" + Dirs() + " --thresholds sample_data/thresholds_paper_table3.csv --summary ";
+  EXPECT_EQ(Run(base + (dir_ / "no" / "such" / "s.json").string()), 2);
+  EXPECT_NE(Err().find("--summary"), std::string::npos) << Err();
+  EXPECT_EQ(Run(base + dir_.string()), 2);  // a directory
+  EXPECT_NE(Err().find("is a directory"), std::string::npos) << Err();
+  EXPECT_FALSE(fs::exists(Db()));
+  EXPECT_FALSE(fs::exists(dir_ / "done"));
+  EXPECT_TRUE(fs::exists(dir_ / "inbox" / "a.csv"));
+  // A writable path works as before.
+  EXPECT_EQ(Run(base + (dir_ / "s.json").string()), 0) << Err();
+  EXPECT_TRUE(fs::exists(dir_ / "s.json"));
+  EXPECT_NE(Out().find("a.csv: run 1,"), std::string::npos) << Out();
+}
+
+// Night 2's files named like night 1's: the table says where each went (nothing replaced).
+TEST_F(BatchCli, AFileWhoseNameIsTakenSaysWhereItWent) {
+  const std::string args = "batch" + Dirs() + " --thresholds sample_data/thresholds_paper_table3.csv --summary " +
+                           (dir_ / "s.json").string();
+  Track("export.csv", 1.0, 10000);
+  std::ofstream(dir_ / "inbox" / "bad.csv") << "chainage_m,ll_left_mm\n0,1\n0,2\n";
+  EXPECT_EQ(Run(args), 1) << Err();
+  Track("export.csv", 2.0, 20000);
+  std::ofstream(dir_ / "inbox" / "bad.csv") << "chainage_m,ll_left_mm\n0,1\nkm9,2\n";
+  EXPECT_EQ(Run(args), 1) << Err();
+  const std::string q2 = (dir_ / "q" / "bad.2.csv").string(), d2 = (dir_ / "done" / "export.2.csv").string();
+  EXPECT_NE(Out().find("bad.csv: quarantined as " + q2 + " (" + q2 + ".reason.txt)"), std::string::npos) << Out();
+  EXPECT_NE(Out().find("  moved to: " + d2 + " (" + (dir_ / "done" / "export.csv").string() + " was taken)"),
+            std::string::npos)
+      << Out();
+  const auto j = nlohmann::json::parse(Slurp(dir_ / "s.json"));
+  EXPECT_EQ(j["quarantined"][0]["moved_to"], q2);
+  EXPECT_EQ(j["per_file"][1]["moved_to"], d2);
+  EXPECT_EQ(j["per_file"][1]["renamed"], true);
+  for (const char* f : {"q/bad.csv", "q/bad.csv.reason.txt", "q/bad.2.csv", "q/bad.2.csv.reason.txt", "done/export.csv",
+                        "done/export.2.csv"})
+    EXPECT_TRUE(fs::exists(dir_ / f)) << f;
+}
+
 TEST_F(BatchCli, MergeCombinesPerLineDatabasesOnce) {
   const std::string a = (dir_ / "a.db").string(), b = (dir_ / "b.db").string(), n = (dir_ / "n.db").string();
   Track("a.csv", 1.0, 10000);

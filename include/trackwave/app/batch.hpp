@@ -6,8 +6,9 @@
 /// to the line's reference run when there is one, with the analysis then on aligned chainage,
 /// the analysis, the PSDs), writes the run's report (BatchOptions::report_dir), and only then
 /// moves the file to the done directory. A file that cannot be processed goes to the quarantine
-/// directory with NAME.reason.txt beside it, and nothing of it is stored. The caller holds the
-/// database's BatchLock (app/lock.hpp).
+/// directory with NAME.reason.txt beside it, and nothing of it is stored. Nothing there is ever
+/// replaced: a file whose name is taken gets the first free NAME.2.EXT, NAME.3.EXT, ... (its
+/// reason file is named after it). The caller holds the database's BatchLock (app/lock.hpp).
 #include <array>
 #include <chrono>
 #include <functional>
@@ -47,6 +48,10 @@ struct BatchFile {
   BatchStatus status = BatchStatus::kQuarantined;
   long long run_id = 0;  ///< the stored run (ingested or duplicate)
   std::string reason;    ///< why it was quarantined
+  /// Where the file went: done/NAME or quarantine/NAME, or NAME.2.EXT ... when a file of its
+  /// name was there (FreeName). Empty only if the batch stopped before moving it.
+  std::string moved_to;
+  std::string reason_file;  ///< a quarantined file's reason: moved_to + ".reason.txt"
   std::vector<std::string> notes;  ///< what was not done for a stored file, and why
   /// What `ingest` says of a new run: its warnings (app::IngestWarnings: suspect data, nothing
   /// resolved) and the standard bands against what it resolves (app::ResolvedBands). Empty for
@@ -57,16 +62,27 @@ struct BatchFile {
   std::array<int, 4> findings{0, 0, 0, 0};  ///< by severity, [1] watch .. [3] urgent
 };
 
+/// Whether the file went under another name than its own (a file of its name was there).
+bool Renamed(const BatchFile& f);
+
 struct BatchSummary {
   std::vector<BatchFile> files;
   double seconds = 0;
   int Count(BatchStatus s) const;
   std::array<int, 4> Findings() const;
-  /// {"files", "ingested", "duplicates", "quarantined": [{"file", "reason"}], "runs": [ids
-  /// ingested], "findings": {"watch", "action", "urgent"}, "seconds", "per_file": [{"file",
-  /// "status", "run_id", "reason", "warnings", "bands", "notes", "report"}]}
+  /// {"files", "ingested", "duplicates", "quarantined": [{"file", "reason", "moved_to",
+  /// "reason_file"}], "runs": [ids ingested], "findings": {"watch", "action", "urgent"},
+  /// "seconds", "per_file": [{"file", "status", "run_id", "reason", "warnings", "bands", "notes",
+  /// "report", "moved_to", "reason_file", "renamed"}]}
   std::string Json() const;
 };
+
+/// The path in `dir` a file named like `file` moves to without replacing anything: DIR/NAME if
+/// no file (or directory, or link) has that name and it is not in `promised` (paths this batch
+/// has chosen but not yet moved to), else DIR/STEM.2.EXT, DIR/STEM.3.EXT, ... (EXT: the name's
+/// last extension, kept so the file still opens as what it is).
+std::string FreeName(const std::string& dir, const std::string& file,
+                     const std::function<bool(const std::string&)>& promised = {});
 
 /// Every regular file of the inbox whose name does not start with '.', sorted by name (a
 /// sender writes to a dot-name and renames when complete). Throws InputError if unreadable.
