@@ -91,7 +91,7 @@ struct SimpleCsv {
 
 const ThresholdRow& ThresholdTable::ForSpeed(double speed_ms) const {
   for (const auto& r : rows)
-    if (r.speed_ms >= speed_ms - 1e-9) return r;
+    if (r.speed_ms * (1.0 + kSpeedTolerance) >= speed_ms - 1e-9) return r;
   throw ConfigError(fmt::format("threshold table \"{}\": no row for {:.0f} km/h (highest is {:.0f} km/h)", name,
                                 units::MsToKmh(speed_ms), rows.empty() ? 0.0 : units::MsToKmh(rows.back().speed_ms)));
 }

@@ -42,6 +42,12 @@ TEST(Thresholds, RowForSpeedIsTheNextTabulatedOne) {
   EXPECT_DOUBLE_EQ(t.ForSpeed(units::KmhToMs(300)).sensitive_wavelength_m, 110);
   EXPECT_DOUBLE_EQ(t.ForSpeed(units::KmhToMs(100)).sensitive_wavelength_m, 80);
   EXPECT_THROW(t.ForSpeed(units::KmhToMs(520)), ConfigError);
+  // A measured mean a little above the set speed is that speed's class (1 %: 3.5 km/h at 350).
+  EXPECT_DOUBLE_EQ(t.ForSpeed(units::KmhToMs(350.01)).sensitive_wavelength_m, 110);
+  EXPECT_DOUBLE_EQ(t.ForSpeed(units::KmhToMs(353.4)).sensitive_wavelength_m, 110);
+  EXPECT_DOUBLE_EQ(t.ForSpeed(units::KmhToMs(353.6)).sensitive_wavelength_m, 150);
+  EXPECT_DOUBLE_EQ(t.ForSpeed(units::KmhToMs(504.9)).sensitive_wavelength_m, 150);
+  EXPECT_THROW(t.ForSpeed(units::KmhToMs(505.1)), ConfigError);
 }
 
 TEST(Analysis, SineAtSensitiveWavelengthScoresItsAmplitude) {

@@ -25,9 +25,14 @@ struct ThresholdTable {
   ThresholdDirection direction = ThresholdDirection::kVertical;
   std::vector<ThresholdRow> rows;  ///< sorted by speed
 
-  /// The row for the lowest tabulated speed at or above `speed_ms` (a faster row has a longer
-  /// sensitive wavelength and a smaller amplitude, so it is the conservative choice). Throws
-  /// ConfigError when the speed is above the table.
+  /// A speed up to 1 % above a tabulated one belongs to its row: a measured speed channel
+  /// wanders by a few km/h around the set speed under cruise control, and a section averaged at
+  /// 350.01 km/h is run at 350 km/h, not at the next row's 500 (which would score it against a
+  /// longer band and a smaller amplitude).
+  static constexpr double kSpeedTolerance = 0.01;
+  /// The row for the lowest tabulated speed at or above `speed_ms` / (1 + kSpeedTolerance) (a
+  /// faster row has a longer sensitive wavelength and a smaller amplitude, so it is the
+  /// conservative choice). Throws ConfigError when the speed is above the table.
   const ThresholdRow& ForSpeed(double speed_ms) const;
   /// Whether a channel is scored by this table (longitudinal level for vertical tables).
   bool Scores(Channel c) const;
