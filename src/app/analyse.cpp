@@ -38,6 +38,7 @@ AnalysisPlan MakeAnalysisPlan(store::Database& db, const AnalysisRequest& req) {
   const auto& o = plan.options;
   nlohmann::json config{{"section_m", o.section_m},
                         {"sensitive_band_factor", o.sensitive_band_factor},
+                        {"min_valid_fraction", o.min_valid_fraction},
                         {"severity_ratios", {o.watch_ratio, o.exceed_ratio, o.urgent_ratio}},
                         {"threshold_source", plan.thresholds.label},
                         {"threshold_sha256", plan.thresholds.content_sha256},

@@ -82,6 +82,7 @@ report::ReportInput GatherReport(const store::Database& db, long long run_id, co
   try {
     const auto config = nlohmann::json::parse(analysis->config_json);
     in.section_m = config.value("section_m", 200.0);
+    in.min_valid_fraction = config.value("min_valid_fraction", in.min_valid_fraction);
     in.limits_source = config.value("limits", std::string());
     if (auto it = config.find("filter_response"); it != config.end() && it->is_string()) in.filter_response = *it;
   } catch (const nlohmann::json::exception&) {

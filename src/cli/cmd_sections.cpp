@@ -43,7 +43,8 @@ int RunSections(const std::vector<std::string>& args, Context& ctx) {
   const auto response = db.LoadResponse(run_id);
 
   struct Row {
-    double start = 0, end = 0, speed_ms = std::numeric_limits<double>::quiet_NaN(), valid = 0;
+    double start = 0, end = 0, speed_ms = std::numeric_limits<double>::quiet_NaN();
+    double valid = 2;  ///< the lowest over the geometry channels (2: none seen yet)
     std::vector<const scoring::SectionStat*> stats;
     const response::SectionResponse* response = nullptr;
   };
@@ -53,9 +54,16 @@ int RunSections(const std::vector<std::string>& args, Context& ctx) {
     r.start = s.section_start_m;
     r.end = s.section_end_m;
     if (std::isfinite(s.speed_ms)) r.speed_ms = s.speed_ms;
-    r.valid = std::max(r.valid, s.valid_fraction);
+    // The section is as valid as its worst geometry channel: the best one would call a section
+    // whose level is missing on both rails fully valid because its alignment is there.
+    if (IsLongitudinalLevel(s.channel) || IsAlignment(s.channel)) r.valid = std::min(r.valid, s.valid_fraction);
     r.stats.push_back(&s);
   }
+  for (auto& [start, r] : rows)
+    if (r.valid > 1) {  // no geometry channel: the best of the others
+      r.valid = 0;
+      for (const auto* s : r.stats) r.valid = std::max(r.valid, s->valid_fraction);
+    }
   if (response)
     for (const auto& s : response->sections) {
       Row& r = rows[s.section_start_m];

@@ -455,8 +455,19 @@ std::string RenderHtml(const ReportInput& in) {
   h += "<h2>Along the run</h2>\n";
   {
     std::map<long long, int> sev;  // section index -> worst severity
-    for (const auto& s : in.stats)
-      if (s.valid_fraction > 0 && std::isfinite(s.std_m)) sev.emplace(std::llround(s.section_start_m / in.section_m), 0);
+    // "ok" only where every geometry channel was measured well enough to be scored: a section
+    // whose level is missing on both rails is not ok because its alignment is.
+    std::map<long long, bool> measured;
+    for (const auto& s : in.stats) {
+      const long long k = std::llround(s.section_start_m / in.section_m);
+      auto it = measured.emplace(k, true).first;
+      if ((IsLongitudinalLevel(s.channel) || IsAlignment(s.channel)) && s.valid_fraction < in.min_valid_fraction)
+        it->second = false;
+    }
+    for (const auto& s : in.stats) {
+      const long long k = std::llround(s.section_start_m / in.section_m);
+      if (measured[k] && std::isfinite(s.std_m)) sev.emplace(k, 0);
+    }
     for (const auto& f : in.findings) {
       auto& v = sev[std::llround(f.finding.section_start_m / in.section_m)];
       v = std::max(v, f.finding.severity);

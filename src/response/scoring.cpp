@@ -357,6 +357,19 @@ ResponseAnalysis ScoreResponse(const TrackRecord& record, const ResponseOptions&
     sr.window_end_m = ps.ChainageAt(ps.input.spacing_m * static_cast<double>(best->k1 - 1));
     if (sr.window_start_m > sr.window_end_m) std::swap(sr.window_start_m, sr.window_end_m);
     for (std::size_t i = best->k0; i < best->k1; ++i) sr.bridged_samples += ps.bridged[i];
+    // A dropout: the model ran over the straight line that bridges it, not over measured track,
+    // so its response there says nothing about the track (both rails' level missing over a
+    // defect read as 0.07 m/s^2, "ok"). The same minimum as the geometry statistics.
+    const double measured = 1.0 - static_cast<double>(sr.bridged_samples) / static_cast<double>(best->k1 - best->k0);
+    if (measured < options.sections.min_valid_fraction) {
+      sr.status = SectionStatus::kNoData;
+      sr.reason = fmt::format("{} of the {} model input samples of the section are bridged over missing geometry: "
+                              "{:.0f} % measured, at least {:.0f} % needed",
+                              sr.bridged_samples, best->k1 - best->k0, 100 * measured,
+                              100 * options.sections.min_valid_fraction);
+      out.sections.push_back(sr);
+      continue;
+    }
     if (!vtsdm::Usable(r.status)) {
       unscored_by_model(sr, r.status, r.message);
       continue;

@@ -180,6 +180,51 @@ TEST_F(OutputPlausibility, SectionsTableAndCsvCarryTheBandStatisticsAndNaForBand
   EXPECT_TRUE(line[d3_end] == ' ' || line[d3_end] == '*') << head << "\n" << line;
 }
 
+TEST_F(OutputPlausibility, ADropoutOfTheLevelOverADefectIsNeitherValidNorOk) {
+  // 4 km of the sample line with both rails' level missing over 102000-102400 m (the alignment
+  // is there): the section is 0 % valid, its response not scored, the report's strip not "ok".
+  std::ifstream in("sample_data/line_a_up.csv");
+  ASSERT_TRUE(in.good());
+  std::ofstream out(dir_ / "drop.csv");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#' || line.rfind("chainage", 0) == 0) {
+      out << line << "\n";
+      continue;
+    }
+    const double x = std::stod(line.substr(0, line.find(',')));
+    if (x >= 104000) break;
+    if (x >= 102000 && x < 102400) {  // chainage,ll_left,ll_right,...: blank both levels
+      const auto a = line.find(','), b = line.find(',', a + 1), c = line.find(',', b + 1);
+      line = line.substr(0, a) + ",NaN,NaN" + line.substr(c);
+    }
+    out << line << "\n";
+  }
+  out.close();
+  ASSERT_EQ(Run("ingest " + (dir_ / "drop.csv").string() + " -q --db " + Db()).status, 0);
+  auto r = Run("analyze --db " + Db() + " --run 1 --line-speed-kmh 350 --thresholds sample_data/thresholds_paper_table3.csv" +
+               kVehicle);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(Run("sections --db " + Db() + " --run 1 --format json").out);
+  int checked = 0;
+  for (const auto& s : j["sections"]) {
+    const double start = s["section_start_m"];
+    if (start == 102000 || start == 102200) {
+      EXPECT_EQ(s["valid_fraction"], 0.0) << s.dump();  // before: 1.0, the alignment's
+      ASSERT_TRUE(s["response"].is_object()) << s.dump();
+      EXPECT_EQ(s["response"]["status"], "no_data") << s.dump();
+      ++checked;
+    }
+    if (start == 103600) EXPECT_EQ(s["valid_fraction"], 1.0) << s.dump();
+  }
+  EXPECT_EQ(checked, 2);
+  ASSERT_EQ(Run("report --db " + Db() + " --run 1 --out " + (dir_ / "r.html").string()).status, 0);
+  const std::string html = trackwave::testing::SlurpFile(dir_ / "r.html");
+  EXPECT_EQ(html.find("<title>102+000 - 102+200: ok</title>"), std::string::npos);
+  EXPECT_EQ(html.find("<title>102+200 - 102+400: ok</title>"), std::string::npos);
+  EXPECT_NE(html.find("<title>103+600 - 103+800: ok</title>"), std::string::npos);
+}
+
 TEST_F(OutputPlausibility, SectionsStatesTheRealUnscoredLengthAtTheSegmentStart) {
   // 200 m of taper (the band's longest wavelength) plus the carbody's settling: 2.3 time
   // constants of the CRH380's bounce (0.92 Hz, damping 0.038) at 350 km/h, 1009 m.

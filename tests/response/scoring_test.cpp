@@ -53,6 +53,37 @@ ResponseOptions Options(Engine e, bool flexible) {
   return o;
 }
 
+TEST(ResponseScoring, ASectionWhoseLevelIsMissingOverTheDefectIsNoDataNotOk) {
+  // Both rails' level missing over 1800-2340 m, where the 5 mm defect is: the model would run
+  // over the straight line that bridges the dropout and call the track good.
+  TrackRecord r = DefectRecord();
+  auto& seg = r.segments[0];
+  for (std::size_t i = 0; i < seg.size(); ++i) {
+    const double x = seg.ChainageAt(i);
+    if (x >= 1800 && x < 2340)
+      seg.channels[Channel::kLlLeft][i] = seg.channels[Channel::kLlRight][i] = std::nan("");
+  }
+  const auto res = ScoreResponse(r, Options(Engine::kFrf, false));
+  int checked = 0;
+  for (const auto& s : res.sections) {
+    if (s.section_start_m == 1800 || s.section_start_m == 2000) {  // all bridged
+      EXPECT_EQ(s.status, SectionStatus::kNoData) << s.section_start_m << ": " << s.reason;
+      EXPECT_NE(s.reason.find("bridged over missing geometry: 0 % measured, at least 50 % needed"), std::string::npos)
+          << s.reason;
+      ++checked;
+    }
+    if (s.section_start_m == 2200) {  // 140 of 200 m bridged: 30 % measured
+      EXPECT_EQ(s.status, SectionStatus::kNoData) << s.reason;
+      ++checked;
+    }
+    if (s.section_start_m == 2400) {  // measured again
+      EXPECT_EQ(s.status, SectionStatus::kScored) << s.reason;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 4);
+}
+
 TEST(ResponseScoring, AutoRerunsExactlyTheWatchSectionsWithTheTimeEngine) {
   const TrackRecord r = DefectRecord();
   // Flexible track: there frf (rigid rails) and time differ by about 1 %, so the test can tell

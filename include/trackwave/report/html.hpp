@@ -77,6 +77,9 @@ struct ReportInput {
   std::string limits_source;        ///< defect limits file, or empty
   std::string filter_response = "single";
   double section_m = 200;
+  /// Below this share of valid samples in a geometry channel a section is not scored (the
+  /// analysis's min_valid_fraction): the overview strip leaves it white, not "ok".
+  double min_valid_fraction = 0.5;
   std::size_t section_count = 0;
   std::vector<scoring::SectionStat> stats;
   std::vector<ReportFinding> findings;
