@@ -72,7 +72,9 @@ int RunIngest(const std::vector<std::string>& args, Context& ctx) {
     if (!ParseIsoDate(date)) throw UsageError(fmt::format("--date {}: expected a calendar date YYYY-MM-DD", date));
     overrides["date"] = date;
   }
-  store::Database db(vm["db"].as<std::string>());
+  // A database this command creates is removed again unless a file is stored in it.
+  store::CreatingDatabase opened(vm["db"].as<std::string>());
+  store::Database& db = opened.db();
 
   nlohmann::json report = nlohmann::json::array();
   int failures = 0;
@@ -95,6 +97,7 @@ int RunIngest(const std::vector<std::string>& args, Context& ctx) {
         report.push_back(item);
         continue;
       }
+      opened.Keep();
       const long long id = outcome.run_id;
       const TrackRecord& rec = outcome.run->record;
       const auto& range = outcome.run->resolvable;

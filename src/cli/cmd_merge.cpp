@@ -24,6 +24,10 @@ int RunMerge(const std::vector<std::string>& args, Context& ctx) {
   auto vm = ParseArgs(spec, args, opts, &pos, ctx);
   const auto format = CheckFormat(vm["format"].as<std::string>(), {"table", "json"});
   const auto target = vm["into"].as<std::string>();
+  // Every source checked before the target is locked or opened: a missing or foreign source leaves no
+  // new database behind, and nothing merged.
+  const auto sources = vm["sources"].as<std::vector<std::string>>();
+  for (const auto& source : sources) app::CheckMergeSource(source, target);
   std::string holder;
   auto lock = app::BatchLock::TryAcquire(target, &holder);
   if (!lock) {
@@ -31,9 +35,12 @@ int RunMerge(const std::vector<std::string>& args, Context& ctx) {
                            holder.empty() ? "holder unknown" : holder);
     return 3;
   }
-  store::Database db(target);
+  // A target this command created is removed again if a merge fails (each merge is one
+  // transaction: an existing target keeps what was merged before the failure).
+  store::CreatingDatabase opened(target);
+  store::Database& db = opened.db();
   nlohmann::json report = nlohmann::json::array();
-  for (const auto& source : vm["sources"].as<std::vector<std::string>>()) {
+  for (const auto& source : sources) {
     const auto n = app::MergeDatabase(db, source);
     report.push_back({{"source", source}, {"runs_added", n.runs_added}, {"runs_present", n.runs_present},
                       {"threshold_tables_added", n.threshold_tables_added},
@@ -49,6 +56,7 @@ int RunMerge(const std::vector<std::string>& args, Context& ctx) {
       ctx.err << fmt::format("trackwave: warning: {}: table {} not merged (this trackwave cannot place its rows)\n",
                              source, t);
   }
+  opened.Keep();
   if (format == "json") ctx.out << nlohmann::json{{"database", db.path()}, {"sources", report}}.dump(2) << "\n";
   return 0;
 }

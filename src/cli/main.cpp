@@ -11,6 +11,7 @@
 #include "trackwave/core/error.hpp"
 #include "trackwave/core/version.hpp"
 #include "trackwave/app/fft_wisdom.hpp"
+#include "trackwave/store/database.hpp"
 
 namespace {
 
@@ -88,6 +89,14 @@ int main(int argc, char** argv) {
     if (const auto wisdom = cli::FftWisdomPath(); wisdom && app::LoadFftWisdom(*wisdom) == app::WisdomFile::kInvalid)
       std::cerr << "trackwave: warning: " << *wisdom << ": not FFTW wisdom this FFTW can read (ignored; "
                 << "`trackwave tune-fft` writes it again)\n";
+  }
+  // The environment is part of the command line: a busy timeout the store cannot use is a usage
+  // error before anything is opened (exit 2), not a database error once one is.
+  try {
+    store::BusyTimeoutMs();
+  } catch (const ConfigError& e) {
+    std::cerr << "trackwave: " << e.what() << "\n";
+    return 2;
   }
   cli::Context ctx;
   ctx.stderr_is_terminal = isatty(STDERR_FILENO) != 0;

@@ -10,6 +10,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -30,6 +31,7 @@
 #include "findings_rows.hpp"
 #include "json_column.hpp"
 #include "savepoint.hpp"
+#include "schema.hpp"
 
 namespace trackwave::store {
 
@@ -86,42 +88,145 @@ std::string UtcNowIso8601() {
   return buf;
 }
 
-namespace {
-// Milliseconds a statement waits for another connection's lock: TRACKWAVE_BUSY_TIMEOUT_MS, or 10 s.
 int BusyTimeoutMs() {
-  if (const char* env = std::getenv("TRACKWAVE_BUSY_TIMEOUT_MS")) {
-    char* end = nullptr;
-    const long v = std::strtol(env, &end, 10);
-    if (end != env && *end == '\0' && v >= 0 && v <= 3600000) return static_cast<int>(v);
-  }
-  return 10000;
+  const char* env = std::getenv("TRACKWAVE_BUSY_TIMEOUT_MS");
+  if (!env) return 10000;
+  // Whole milliseconds, digits only (no sign, no space): strtoll alone would take "-5" and " 7".
+  const std::string text = env;
+  bool digits = !text.empty() && text.size() <= 10;
+  for (char c : text) digits = digits && c >= '0' && c <= '9';
+  const long long v = digits ? std::stoll(text) : -1;
+  if (v < 0 || v > 3600000)
+    throw ConfigError(fmt::format("TRACKWAVE_BUSY_TIMEOUT_MS={}: expected whole milliseconds from 0 to 3600000 (1 h); "
+                                  "unset it for the default of 10000 (10 s)", text));
+  return static_cast<int>(v);
 }
+
+namespace {
+
+// "file:" URI of `path` with `query` (SQLite's URI filenames: % ? # escaped).
+std::string FileUri(const std::string& path, const std::string& query) {
+  if (path.empty() || path == ":memory:") return path;  // SQLite's temporary and in-memory databases
+  std::string uri = "file:";
+  for (char c : std::filesystem::absolute(path).string()) {
+    if (c == '%' || c == '?' || c == '#') uri += fmt::format("%{:02X}", static_cast<unsigned char>(c));
+    else uri += c;
+  }
+  return uri + "?" + query;
+}
+
+std::uintmax_t FileSizeOr0(const std::string& path) {
+  std::error_code ec;
+  const auto n = std::filesystem::file_size(path, ec);
+  return ec ? 0 : n;
+}
+
+// A read-only connection. SQLite reads a WAL database only through its -shm (and -wal) files,
+// which it creates when they are missing: in a read-only directory (a backup on a read-only
+// mount) it cannot, and says "attempt to write a readonly database" / "unable to open". With no
+// write-ahead log beside the file (or an empty one), nobody can be writing it (a writer needs the
+// log, and the directory lets nobody create it) and the file holds every commit: it is then
+// opened as immutable (no locks, no -shm). A non-empty log holds commits the file lacks and
+// SQLite cannot read it without a -shm: that is refused rather than read without them.
+std::unique_ptr<SQLite::Database> OpenReadOnly(const std::string& path, int busy_ms) {
+  const int flags = SQLite::OPEN_READONLY | SQLite::OPEN_NOMUTEX | SQLite::OPEN_URI;
+  try {
+    auto db = std::make_unique<SQLite::Database>(FileUri(path, "mode=ro"), flags, busy_ms);
+    // Reading the schema now reports "not a database" here, not at the first query.
+    db->execAndGet("SELECT count(*) FROM sqlite_master");
+    return db;
+  } catch (const SQLite::Exception& e) {
+    const int code = e.getExtendedErrorCode();
+    const bool cannot_make_shm = code == SQLITE_READONLY_DIRECTORY || (code & 0xff) == SQLITE_CANTOPEN ||
+                                 (code & 0xff) == SQLITE_READONLY;
+    if (!cannot_make_shm) throw;
+    if (FileSizeOr0(path + "-wal") > 0)
+      throw StorageError(fmt::format(
+          "{}: cannot read it: its write-ahead log {}-wal holds commits not yet in the database file, and SQLite "
+          "needs to create {}-shm to read them, which the directory does not allow (read-only). Copy the "
+          "database with its -wal to a writable directory, or checkpoint it where it is written "
+          "(sqlite3 DB 'PRAGMA wal_checkpoint(TRUNCATE)') before copying",
+          path, path, path));
+    auto db = std::make_unique<SQLite::Database>(FileUri(path, "immutable=1"), flags, busy_ms);
+    db->execAndGet("SELECT count(*) FROM sqlite_master");
+    return db;
+  }
+}
+
+// The tables of the main schema, SQLite's own left out.
+std::vector<std::string> UserTables(SQLite::Database& db) {
+  SQLite::Statement q(db, "SELECT name FROM sqlite_master WHERE type = 'table' AND name NOT LIKE 'sqlite\\_%' "
+                          "ESCAPE '\\' ORDER BY name");
+  std::vector<std::string> out;
+  while (q.executeStep()) out.push_back(q.getColumn(0).getString());
+  return out;
+}
+
+// Whether `db` holds a trackwave schema: schema_migrations with trackwave's columns (other
+// programs have tables of that name too: Rails, for one), or, from before that table, a runs
+// table and a user_version. A trackwave database with tables dropped is still one (and its
+// errors name the missing table).
+bool HasTrackwaveSchema(SQLite::Database& db, const std::vector<std::string>& tables) {
+  auto has = [&](const char* t) { return std::find(tables.begin(), tables.end(), t) != tables.end(); };
+  if (has("schema_migrations")) {
+    SQLite::Statement q(db, "SELECT count(*) FROM pragma_table_info('schema_migrations') WHERE name IN ('number', 'name')");
+    q.executeStep();
+    return q.getColumn(0).getInt() == 2;
+  }
+  return has("runs") && db.execAndGet("PRAGMA main.user_version").getInt() > 0;
+}
+
 }  // namespace
 
+void detail::RefuseForeignDatabase(SQLite::Database& db, const std::string& path, bool empty_is_new) {
+  const auto tables = UserTables(db);
+  if (tables.empty()) {
+    if (empty_is_new) return;
+    throw StorageError(fmt::format("{}: not a trackwave database: it is an empty SQLite database (no tables); only "
+                                   "ingest, batch, merge --into and thresholds --db create one",
+                                   path));
+  }
+  if (HasTrackwaveSchema(db, tables)) return;
+  std::string names;
+  for (std::size_t k = 0; k < tables.size() && k < 5; ++k) names += (k ? ", " : "") + tables[k];
+  if (tables.size() > 5) names += fmt::format(" and {} more", tables.size() - 5);
+  throw StorageError(fmt::format("{}: not a trackwave database: it is another program's SQLite database ({} table{}: "
+                                 "{}) with no trackwave schema; trackwave leaves it as it is: give a trackwave "
+                                 "database or a new file name",
+                                 path, tables.size(), tables.size() == 1 ? "" : "s", names));
+}
+
 Database::Database(const std::string& path, OpenMode mode) : path_(path) {
+  const bool read_only = mode == OpenMode::kReadOnly || mode == OpenMode::kReadOnlyAnySchema;
+  const int busy_ms = BusyTimeoutMs();
   Guarded(path, "cannot open database", [&] {
-    if (mode != OpenMode::kReadWrite) {
-      std::error_code ec;
-      if (!std::filesystem::exists(path, ec))
-        throw StorageError(fmt::format("no such database {} (only ingest, batch, merge and thresholds --db create "
-                                       "one)", path));
-    }
-    if (mode == OpenMode::kReadOnly) {
+    std::error_code ec;
+    const bool exists = std::filesystem::exists(path, ec);
+    if (mode != OpenMode::kReadWrite && !exists)
+      throw StorageError(fmt::format("no such database {} (only ingest, batch, merge and thresholds --db create "
+                                     "one)", path));
+    if (read_only) {
       // Readers never create, migrate or change a database.
-      db_ = std::make_unique<SQLite::Database>(path, SQLite::OPEN_READONLY | SQLite::OPEN_NOMUTEX, BusyTimeoutMs());
+      db_ = OpenReadOnly(path, busy_ms);
       db_->exec("PRAGMA query_only = ON");
-      // Reading the schema now reports "not a database" here, not at the first query.
-      db_->execAndGet("SELECT count(*) FROM sqlite_master");
+      detail::RefuseForeignDatabase(*db_, path, false);
       return;
     }
+    created_ = !exists;
+    // A URI (also for a path that starts with "file:"): the connection takes URIs for merge's
+    // read-only ATTACH of its sources.
     db_ = std::make_unique<SQLite::Database>(
-        path, (mode == OpenMode::kExisting ? SQLite::OPEN_READWRITE : SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE) |
-            SQLite::OPEN_NOMUTEX,
-        BusyTimeoutMs());
+        FileUri(path, mode == OpenMode::kExisting ? "mode=rw" : "mode=rwc"),
+        (mode == OpenMode::kExisting ? SQLite::OPEN_READWRITE : SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE) |
+            SQLite::OPEN_NOMUTEX | SQLite::OPEN_URI,
+        busy_ms);
     // SQLite falls back to read-only when the file cannot be written: say so before any write.
     if (sqlite3_db_readonly(db_->getHandle(), "main") == 1)
       throw StorageError(fmt::format("{}: the database is read-only (file permissions or a read-only file system); "
                                      "this command writes to it", path));
+    // Before the first change (journal mode, schema): another program's database stays as it
+    // was; an empty file is a new database only for the commands that create one.
+    detail::RefuseForeignDatabase(*db_, path, mode == OpenMode::kReadWrite);
     db_->exec("PRAGMA foreign_keys = ON");
     // 64 KiB pages for a new database: sample blobs of megabytes are written in a sixteenth of
     // the page writes of the 4 KiB default (no effect on an existing database).
@@ -129,6 +234,13 @@ Database::Database(const std::string& path, OpenMode mode) : path_(path) {
     db_->exec("PRAGMA journal_mode = WAL");
     db_->exec("PRAGMA synchronous = NORMAL");
   });
+  if (mode == OpenMode::kReadOnlyAnySchema) {
+    Guarded(path, "reading the schema version", [&] {
+      detail::RefuseNewerSchema(path, detail::AppliedScriptNumbers(*db_, "main"),
+                                db_->execAndGet("PRAGMA main.user_version").getInt());
+    });
+    return;
+  }
   if (mode == OpenMode::kReadOnly) {
     CheckSchemaForReading();
     return;
@@ -136,6 +248,28 @@ Database::Database(const std::string& path, OpenMode mode) : path_(path) {
   trace::Mark("database opened");
   Migrate();
   trace::Mark("database migrated");
+}
+
+void Database::RemoveFiles(const std::string& path) {
+  std::error_code ec;
+  for (const char* suffix : {"", "-wal", "-shm", "-journal"}) std::filesystem::remove(path + suffix, ec);
+}
+
+void Database::BackupTo(const std::string& path) const {
+  Guarded(path_, "copying the database to " + path, [&] {
+    SQLite::Database to(path, SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE | SQLite::OPEN_NOMUTEX);
+    sqlite3_backup* b = sqlite3_backup_init(to.getHandle(), "main", db_->getHandle(), "main");
+    if (!b) throw SQLite::Exception(to.getHandle(), sqlite3_errcode(to.getHandle()));
+    sqlite3_backup_step(b, -1);
+    if (sqlite3_backup_finish(b) != SQLITE_OK) throw SQLite::Exception(to.getHandle(), sqlite3_errcode(to.getHandle()));
+  });
+}
+
+std::string Database::ReadOnlyUri(const std::string& path) {
+  // As OpenReadOnly: immutable where SQLite could make no -shm and no log holds commits.
+  const auto dir = std::filesystem::absolute(path).parent_path();
+  const bool writable_dir = ::access(dir.c_str(), W_OK) == 0;
+  return FileUri(path, !writable_dir && FileSizeOr0(path + "-wal") == 0 ? "immutable=1" : "mode=ro");
 }
 
 Database::~Database() {

@@ -61,12 +61,13 @@ std::string SqlOr(std::optional<long long> v) { return v ? std::to_string(*v) : 
 
 }  // namespace
 
-MergeCounts Database::MergeFrom(const std::string& source_path) {
+MergeCounts Database::MergeFrom(const std::string& source_file, const std::string& source_name) {
+  const std::string& source_path = source_name.empty() ? source_file : source_name;  // in messages
   MergeCounts n;
   auto& db = *db_;
   try {
     SQLite::Statement attach(db, "ATTACH DATABASE ? AS src");
-    attach.bind(1, source_path);
+    attach.bind(1, ReadOnlyUri(source_file));  // merge never changes its sources
     attach.exec();
   } catch (const SQLite::Exception& e) {
     throw StorageError(fmt::format("{}: cannot attach {}: {}", path_, source_path, e.getErrorStr()));

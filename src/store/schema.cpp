@@ -193,6 +193,11 @@ int Database::SchemaVersion() const {
   });
 }
 
+bool Database::SchemaVersionIsCurrent() const {
+  return Guarded(path_, "reading the schema version",
+                 [&] { return detail::AppliedScriptNumbers(*db_, "main") == detail::KnownScriptNumbers(); });
+}
+
 void Database::CheckSchemaForReading() const { detail::RequireSchema(*db_, path_, SchemaScripts()); }
 
 void Database::Migrate() { detail::MigrateSchema(*db_, path_, SchemaScripts(), &detail::SchemaSnapshot()); }

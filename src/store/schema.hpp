@@ -47,6 +47,11 @@ void MigrateSchema(SQLite::Database& db, const std::string& path, const std::vec
 /// Throws StorageError naming `path` unless exactly `scripts` are applied (readers need that).
 void RequireSchema(SQLite::Database& db, const std::string& path, const std::vector<SchemaScript>& scripts);
 
+/// Throws StorageError naming `path` when `db` is not a trackwave database: another program's
+/// (tables, but no trackwave schema), or an empty one unless `empty_is_new` (the commands that
+/// create a database take an empty file as a new one). Reads only.
+void RefuseForeignDatabase(SQLite::Database& db, const std::string& path, bool empty_is_new);
+
 /// "005 (005_x.sql), 007 (007_y.sql)" for the known scripts in `numbers`.
 std::string DescribeScripts(const std::set<int>& numbers);
 

@@ -6,9 +6,12 @@
 #include <gtest/gtest.h>
 
 #include <SQLiteCpp/SQLiteCpp.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
+#include <cstdlib>
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -84,6 +87,195 @@ TEST_F(QueryCommands, FindingsCsvCarriesEachFindingInItsOwnUnit) {
   const auto t = Run("findings --db " + Db());
   ASSERT_EQ(t.status, 0) << t.err;
   EXPECT_NE(t.out.find(" m/s2  allowable 1.00 m/s2"), std::string::npos) << t.out;
+}
+
+// Repro 6: another program's SQLite database is refused by every command that opens a
+// database, naming the file and what it holds, with exit 1 and the file byte for byte as it was
+// (analyze added trackwave's 18 tables, ingest of a missing file too, merge into its SOURCE).
+TEST_F(QueryCommands, AnotherProgramsDatabaseIsRefusedAndLeftAsItWas) {
+  const std::string other = Db("other.db");
+  {
+    SQLite::Database d(other, SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE);
+    d.exec("CREATE TABLE users (id INTEGER PRIMARY KEY, name TEXT); INSERT INTO users (name) VALUES ('ann')");
+  }
+  const std::string before = trackwave::testing::SlurpFile(other);
+  ASSERT_EQ(Run("ingest sample_data/line_a_up.csv --db " + Db("good.db")).status, 0);
+  fs::create_directories(dir_ / "inbox");
+  fs::copy_file(fs::path(TRACKWAVE_SOURCE_DIR) / "sample_data" / "line_a_up.csv", dir_ / "inbox" / "a.csv");
+  const std::string scoring = " --thresholds sample_data/thresholds_paper_table3.csv --line-speed-kmh 350";
+  const std::vector<std::string> commands = {
+      "ingest sample_data/line_a_up.csv --db " + other,
+      "ingest /nonexistent.csv --db " + other,
+      "analyze --db " + other + " --all --line-speed-kmh 350",
+      "runs --db " + other,
+      "findings --db " + other,
+      "sections --db " + other + " --run 1",
+      "trend --db " + other + " --line HSR-A",
+      "report --db " + other + " --run 1 --out " + Db("r.html"),
+      "psd --run 1 --db " + other + " --channel ll_left",
+      "align --db " + other + " --run 1",
+      "merge --into " + Db("n.db") + " " + other,
+      "merge --into " + other + " " + Db("good.db"),
+      "thresholds --vehicle sample_data/vehicles/crh380.toml --speeds 350 --wavelengths 100:120:10 --db " + other,
+      "batch --inbox " + (dir_ / "inbox").string() + " --db " + other + " --done " + (dir_ / "done").string() +
+          " --quarantine " + (dir_ / "q").string() + scoring,
+  };
+  for (const auto& c : commands) {
+    const auto r = Run(c);
+    EXPECT_EQ(r.status, 1) << c << "\n" << r.out << r.err;
+    EXPECT_NE(r.err.find(other + ": not a trackwave database: it is another program's SQLite database (1 table: "
+                                 "users)"),
+              std::string::npos)
+        << c << "\n" << r.err;
+    EXPECT_EQ(trackwave::testing::SlurpFile(other), before) << c;
+    EXPECT_FALSE(fs::exists(other + "-wal")) << c;
+    EXPECT_FALSE(fs::exists(Db("n.db"))) << c;  // merge checks its sources before creating its target
+  }
+  EXPECT_TRUE(fs::exists(dir_ / "inbox" / "a.csv"));  // the batch moved nothing
+}
+
+// An empty file is a new database for the commands that create one, and refused by the others.
+TEST_F(QueryCommands, AnEmptyFileIsANewDatabaseOnlyForTheCommandsThatCreateOne) {
+  const std::string db = Db("empty.db");
+  { std::ofstream touch(db); }
+  for (const std::string& c : {"analyze --db " + db + " --all --line-speed-kmh 350", "runs --db " + db,
+                              "findings --db " + db}) {
+    const auto r = Run(c);
+    EXPECT_EQ(r.status, 1) << c;
+    EXPECT_NE(r.err.find(db + ": not a trackwave database: it is an empty SQLite database"), std::string::npos) << r.err;
+    EXPECT_EQ(fs::file_size(db), 0u) << c;
+  }
+  ASSERT_EQ(Run("ingest sample_data/line_a_up.csv --db " + db).status, 0);
+  EXPECT_EQ(Run("runs --db " + db).status, 0);
+}
+
+// A failed ingest or merge leaves no new database behind; an existing one keeps its runs.
+TEST_F(QueryCommands, AFailedIngestOrMergeLeavesNoNewDatabase) {
+  auto r = Run("ingest /nonexistent.csv --db " + Db("a.db"));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_FALSE(fs::exists(Db("a.db")));
+  // A bad file (read, then refused) too.
+  {
+    std::ofstream bad(dir_ / "bad.csv");
+    bad << "chainage_m,ll_left_mm\n0,1\nzero,2\n";
+  }
+  r = Run("ingest " + (dir_ / "bad.csv").string() + " --db " + Db("b.db"));
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_FALSE(fs::exists(Db("b.db")));
+  EXPECT_FALSE(fs::exists(Db("b.db-wal")));
+  // One good file of two: the database stays, with that run.
+  r = Run("ingest /nonexistent.csv sample_data/line_a_up.csv --db " + Db("c.db"));
+  EXPECT_EQ(r.status, 1);
+  ASSERT_TRUE(fs::exists(Db("c.db")));
+  EXPECT_EQ(Run("runs --db " + Db("c.db")).status, 0);
+  r = Run("merge --into " + Db("m.db") + " " + Db("nonexistent.db"));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("no such database " + Db("nonexistent.db")), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(Db("m.db")));
+  // A missing second source: nothing merged from the first either, no target.
+  r = Run("merge --into " + Db("m.db") + " " + Db("c.db") + " " + Db("nonexistent.db"));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_FALSE(fs::exists(Db("m.db")));
+}
+
+// merge opens its sources read-only: a source of an older schema is merged from an upgraded
+// temporary copy and stays as it was (merge migrated it, and wrote content hashes into it).
+TEST_F(QueryCommands, MergeNeverChangesItsSources) {
+  ASSERT_EQ(Run("ingest sample_data/line_a_up.csv --db " + Db("s.db")).status, 0);
+  ASSERT_EQ(Run("analyze --db " + Db("s.db") + " --all --thresholds sample_data/thresholds_paper_table3.csv "
+                "--line-speed-kmh 350").status, 0);
+  {  // As if stored by a build before db/019 (section_stats.near_edge) and before the content hashes.
+    SQLite::Database d(Db("s.db"), SQLite::OPEN_READWRITE);
+    d.exec("UPDATE threshold_tables SET content_sha256 = NULL");
+    d.exec("ALTER TABLE section_stats DROP COLUMN near_edge");
+    d.exec("DELETE FROM schema_migrations WHERE number = 19");
+    d.exec("PRAGMA user_version = 18");
+    d.exec("PRAGMA wal_checkpoint(TRUNCATE)");
+  }
+  const std::string before = trackwave::testing::SlurpFile(Db("s.db"));
+  const auto r = Run("merge --into " + Db("n.db") + " " + Db("s.db"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("1 runs added"), std::string::npos) << r.out;
+  EXPECT_EQ(trackwave::testing::SlurpFile(Db("s.db")), before);
+  SQLite::Database s(Db("s.db"), SQLite::OPEN_READONLY);
+  EXPECT_EQ(s.execAndGet("SELECT count(*) FROM threshold_tables WHERE content_sha256 IS NULL").getInt(), 1);
+  // The merged table has its hash; merging again adds nothing.
+  const auto again = Run("merge --into " + Db("n.db") + " " + Db("s.db"));
+  EXPECT_EQ(again.status, 0) << again.err;
+  EXPECT_NE(again.out.find("0 runs added, 1 already present; 0 threshold"), std::string::npos) << again.out;
+}
+
+// Item 5: a busy timeout that is not whole milliseconds from 0 to 3600000 is refused before any
+// database is opened (exit 2), naming the variable, the value and the range; it was ignored.
+TEST_F(QueryCommands, ABadBusyTimeoutIsAUsageError) {
+  ASSERT_EQ(Run("ingest sample_data/line_a_up.csv --db " + Db()).status, 0);
+  for (const std::string v : {"abc", "-5", "99999999999", "3600001", "", " 7", "1.5"}) {
+    const auto r = Run("runs --db " + Db(), "TRACKWAVE_BUSY_TIMEOUT_MS='" + v + "' ");
+    EXPECT_EQ(r.status, 2) << "'" << v << "'";
+    EXPECT_NE(r.err.find("TRACKWAVE_BUSY_TIMEOUT_MS=" + v + ": expected whole milliseconds from 0 to 3600000"),
+              std::string::npos)
+        << r.err;
+    EXPECT_EQ(r.out, "");
+  }
+  for (const std::string v : {"0", "250", "3600000"})
+    EXPECT_EQ(Run("runs --db " + Db(), "TRACKWAVE_BUSY_TIMEOUT_MS=" + v + " ").status, 0) << v;
+}
+
+// Item 4 (repro 9): a database in a directory the user cannot write (a backup on a read-only
+// mount) is read by the read-only commands: opened immutable when no write-ahead log holds
+// commits; a non-empty -wal there is refused, naming it. Needs a user the directory refuses:
+// run as root, the commands run as nobody; as another user, the directory's mode does it.
+TEST_F(QueryCommands, ReadOnlyCommandsReadADatabaseInAReadOnlyDirectory) {
+  const fs::path ro = dir_ / "ro";
+  fs::create_directories(ro);
+  const std::string db = (ro / "t.db").string();
+  ASSERT_EQ(Run("ingest sample_data/line_a_up.csv --db " + db).status, 0);
+  ASSERT_EQ(Run("analyze --db " + db + " --all --thresholds sample_data/thresholds_paper_table3.csv "
+                "--line-speed-kmh 350").status, 0);
+  ASSERT_FALSE(fs::exists(db + "-wal"));  // the last connection checkpointed and removed it
+  const std::string expected_runs = Run("runs --db " + db).out;
+  const std::string expected_findings = Run("findings --db " + db + " --format csv").out;
+  // Readers in a writable directory leave an empty -wal and a -shm; a backup copies the file.
+  fs::remove(db + "-wal");
+  fs::remove(db + "-shm");
+  // A copy with a -wal that holds a commit (a copy taken while a writer was busy).
+  const std::string walled = (ro / "w.db").string();
+  {
+    fs::copy_file(db, walled);
+    SQLite::Database w(walled, SQLite::OPEN_READWRITE);
+    w.exec("PRAGMA wal_autocheckpoint = 0");
+    w.exec("UPDATE runs SET line = 'X' WHERE id = 1");
+    fs::copy_file(walled + "-wal", (dir_ / "w.db-wal").string());
+  }
+  fs::copy_file(dir_ / "w.db-wal", walled + "-wal", fs::copy_options::overwrite_existing);
+  fs::remove(walled + "-shm");
+  std::string as;  // the user the commands run as
+  if (::geteuid() == 0) {
+    ASSERT_EQ(std::system(("chown -R nobody " + dir_.string()).c_str()), 0);
+    as = "runuser -u nobody -- ";
+  }
+  fs::permissions(ro, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read |
+                          fs::perms::group_exec | fs::perms::others_read | fs::perms::others_exec);
+  auto run_as = [&](const std::string& args) {
+    // RunTrackwave puts the binary after `env`: the user switch goes there.
+    return Run(args, as);
+  };
+  auto r = run_as("runs --db " + db);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out, expected_runs);
+  r = run_as("findings --db " + db + " --format csv");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out, expected_findings);
+  EXPECT_GT(r.out.size(), 200u);
+  r = run_as("sections --db " + db + " --run 1 --format csv");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(run_as("trend --db " + db + " --line HSR-A").status, 0);
+  r = run_as("runs --db " + walled);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find(walled + ": cannot read it: its write-ahead log " + walled + "-wal holds commits"),
+            std::string::npos)
+      << r.err;
+  fs::permissions(ro, fs::perms::owner_all);
 }
 
 }  // namespace

@@ -129,9 +129,17 @@ struct StoredResponse {
 
 /// kReadWrite creates and migrates; kExisting (commands that update stored runs: analyze,
 /// align, psd --store) migrates but never creates; kReadOnly (commands that only read) never
-/// creates or changes the file and needs the current schema. Without create, a missing file is
-/// "no such database FILE".
-enum class OpenMode { kReadWrite, kExisting, kReadOnly };
+/// creates or changes the file and needs the current schema; kReadOnlyAnySchema (merge's
+/// sources) reads a database of this or an older schema without changing it. Without create, a
+/// missing file is "no such database FILE". Every mode refuses another program's SQLite
+/// database (tables but no trackwave schema) without changing it, and every mode but kReadWrite
+/// an empty one. Read-only opens work in a read-only directory (docs/schema.md).
+enum class OpenMode { kReadWrite, kExisting, kReadOnly, kReadOnlyAnySchema };
+
+/// The busy timeout in milliseconds: TRACKWAVE_BUSY_TIMEOUT_MS (whole milliseconds, 0 to
+/// 3600000), else 10000. Throws ConfigError naming the variable and the value when it is set to
+/// anything else.
+int BusyTimeoutMs();
 
 class Database;
 
@@ -199,6 +207,13 @@ class Database {
   static int CurrentSchemaVersion();
   int SchemaVersion() const;
   const std::string& path() const { return path_; }
+  /// Whether this open created the file (kReadWrite on a path that did not exist).
+  bool CreatedFile() const { return created_; }
+  /// Removes the database file at `path` with its -wal, -shm and -journal (a database a failed
+  /// command created; no connection to it may be open).
+  static void RemoveFiles(const std::string& path);
+  /// SQLite's read-only URI of `path` ("file:/abs/path?mode=ro", % ? # escaped).
+  static std::string ReadOnlyUri(const std::string& path);
 
   std::optional<long long> FindRunByHash(const std::string& sha256) const;
   /// Inserts the run, its repairs, segments and samples in one transaction. `encoded`: the
@@ -257,7 +272,13 @@ class Database {
   /// limit tables are matched by content hash and added only when new. One transaction:
   /// merging the same source twice adds nothing. The source's threshold tables must carry
   /// content hashes (app::MergeDatabase fills them in).
-  MergeCounts MergeFrom(const std::string& source_path);
+  /// The source is attached read-only; messages name it `source_name` (default: its path).
+  MergeCounts MergeFrom(const std::string& source_path, const std::string& source_name = {});
+  /// Whether exactly the db/ scripts this build knows are applied.
+  bool SchemaVersionIsCurrent() const;
+  /// Writes a copy of the database (its committed state, log included) to the file `path`
+  /// (SQLite's online backup); the copy is in rollback-journal mode until a writer opens it.
+  void BackupTo(const std::string& path) const;
 
   std::vector<StoredFinding> QueryFindings(std::optional<long long> run_id, const std::optional<std::string>& line,
                                            int min_severity) const;
@@ -291,10 +312,34 @@ class Database {
   std::vector<StoredFinding> QueryFindingsUnguarded(std::optional<long long> run_id,
                                                     const std::optional<std::string>& line, int min_severity) const;
   std::string path_;
+  bool created_ = false;
   std::unique_ptr<SQLite::Database> db_;
   /// AddSectionStats' statement of a full block of rows, prepared once: the batch's writer calls
   /// it once per channel. Declared after db_, so it is finalised before the connection closes.
   std::unique_ptr<SQLite::Statement> section_stats_block_;
+};
+
+/// A database opened read-write (created when missing) by a command that may fail or store
+/// nothing: when this open created the file and Keep() was not called by the time it is
+/// destroyed, the connection is closed and the file removed with its -wal and -shm, so that a
+/// failed `ingest` or `merge` leaves no new empty database behind.
+class CreatingDatabase {
+ public:
+  explicit CreatingDatabase(const std::string& path) { db_.emplace(path); }
+  ~CreatingDatabase() {
+    if (keep_ || !db_->CreatedFile()) return;
+    const std::string path = db_->path();
+    db_.reset();
+    Database::RemoveFiles(path);
+  }
+  CreatingDatabase(const CreatingDatabase&) = delete;
+  CreatingDatabase& operator=(const CreatingDatabase&) = delete;
+  Database& db() { return *db_; }
+  void Keep() { keep_ = true; }
+
+ private:
+  std::optional<Database> db_;
+  bool keep_ = false;
 };
 
 /// Current UTC time as ISO 8601 ("2026-12-13T17:31:05Z").
