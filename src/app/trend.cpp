@@ -32,6 +32,13 @@ double AnalysisMinValidFraction(const std::string& config_json) {
 }
 }  // namespace
 
+namespace {
+std::string ResponseConfig(const store::StoredResponse& r) {
+  return fmt::format("vehicle {} ({}), {} engine, {} track, band {:g}-{:g} m, travel {}", r.vehicle,
+                     r.vehicle_sha256.substr(0, 12), r.engine, r.track, r.band_min_m, r.band_max_m, r.travel_direction);
+}
+}  // namespace
+
 double StepFloor(const std::string& metric, double limit) {
   if (std::isfinite(limit) && limit > 0) return kStepFloorOfLimit * limit;
   return metric.rfind("carbody_acc_", 0) == 0 ? std::numeric_limits<double>::infinity() : kStepFloorStdMm;
@@ -87,7 +94,20 @@ TrendResult ComputeTrend(const store::Database& db, const TrendRequest& req) {
   const bool lateral = req.metric == "carbody_acc_y_ms2";
   const bool peak = req.metric == "long_wave_peak_mm" || acceleration;  // the largest value in the section
   const std::string band = acceleration ? "" : req.metric == "long_wave_peak_mm" ? "sensitive" : fmt::format("D{}", req.metric[1]);
-  std::string response_config;  // vehicle, engine, track of the first run with a response scoring
+  // Accelerations are compared only between runs scored like the latest run with a response
+  // scoring: the same vehicle, engine, track model, band and direction of travel (the carbody
+  // rings on after a defect in the direction of travel: runs in opposite directions put a
+  // section's maximum in different sections).
+  std::map<long long, std::optional<store::StoredResponse>> responses;
+  std::string latest_config;
+  if (acceleration)
+    for (const auto& r : runs) {
+      const auto analysis = db.LoadAnalysis(r.id);
+      if (!analysis || r.recorded_date.empty()) continue;
+      auto& response = responses[r.id];
+      response = db.LoadResponse(r.id);
+      if (response && response->analysis_id == analysis->id) latest_config = ResponseConfig(*response);
+    }
   struct Acc {
     double peak = -1;
     // long_wave_peak_mm: the sensitive band and the limit of the stored section of the peak.
@@ -110,22 +130,18 @@ TrendResult ComputeTrend(const store::Database& db, const TrendRequest& req) {
     }
     std::optional<store::StoredResponse> response;
     if (acceleration) {
-      response = db.LoadResponse(r.id);
+      response = std::move(responses[r.id]);
       if (!response || response->analysis_id != analysis->id) {
         out.warnings.push_back(fmt::format("run {} has no response scoring: left out (trackwave analyze --run {} "
                                            "--vehicle FILE)", r.id, r.id));
         continue;
       }
-      // The carbody rings on after a defect in the direction of travel: runs in opposite
-      // directions put a section's maximum in different sections.
-      const std::string config = fmt::format("vehicle {} ({}), {} engine, {} track, band {:g}-{:g} m, travel {}",
-                                             response->vehicle, response->vehicle_sha256.substr(0, 12), response->engine,
-                                             response->track, response->band_min_m, response->band_max_m,
-                                             response->travel_direction);
-      if (response_config.empty()) response_config = config;
-      else if (config != response_config)
-        out.warnings.push_back(fmt::format("run {} was scored with {}, an earlier run with {}: their accelerations are "
-                                           "not comparable", r.id, config, response_config));
+      const std::string config = ResponseConfig(*response);
+      if (config != latest_config) {
+        out.warnings.push_back(fmt::format("run {} was scored with {}, the latest run with {}: their accelerations are "
+                                           "not comparable, so it is left out", r.id, config, latest_config));
+        continue;
+      }
     }
     const bool aligned_analysis = analysis->chainage_frame == "aligned";
     if (!alignment[r.id] && !roots.count(r.id) && runs.size() > 1)

@@ -186,6 +186,18 @@ TEST_F(TrendCli, ACarbodyValueOverBridgedInputIsLeftOut) {
   r = Run("trend --db " + Db() + " --line TEST-T --format json");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(Section(nlohmann::json::parse(r.out), 2200)["values"].size(), 3u);
+
+  // Run 1 scored over another model input band than the latest run: not comparable, left out.
+  r = Run("analyze --db " + Db() + " --run 1 --thresholds sample_data/thresholds_paper_table3.csv -q "
+          "--vehicle sample_data/vehicles/crh380.toml --engine frf --response-band 5:150");
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = Run("trend --db " + Db() + " --line TEST-T --metric carbody_acc_z_ms2 --format json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("run 1 was scored with"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("not comparable, so it is left out"), std::string::npos) << r.err;
+  const auto t = Section(nlohmann::json::parse(r.out), 2200);
+  ASSERT_EQ(t["values"].size(), 2u) << t.dump();
+  EXPECT_EQ(t["values"][0]["run_id"], 2);
 }
 
 }  // namespace

@@ -21,7 +21,8 @@ namespace trackwave::app {
 ///   carbody_acc_z_ms2, carbody_acc_y_ms2  the predicted carbody-centre acceleration,
 ///                      vertical or lateral, of the response scoring stored with the analysis
 ///                      (analyze --vehicle): the largest section maximum; limit: the allowable
-///                      acceleration stored with the latest run's response scoring
+///                      acceleration stored with the latest run's response scoring; only
+///                      runs scored like the latest (vehicle, engine, band, direction) count
 const std::vector<std::string>& TrendMetrics();
 
 struct TrendRequest {
@@ -86,7 +87,8 @@ struct TrendResult {
 /// than 90 % valid samples is left out (for the acceleration: a section not scored, with less
 /// than 90 % of its samples in the scored window, or whose driving geometry channels have
 /// less than 90 % valid samples or less than the analysis's minimum). A run without the metric
-/// (no response scoring) is left out with a warning. long_wave_peak_mm: a run whose peak was
+/// (no response scoring), or scored with another vehicle, engine, track, band or direction of
+/// travel than the latest run with one, is left out with a warning. long_wave_peak_mm: a run whose peak was
 /// scored in another sensitive band or against another limit than the latest run's is left
 /// out of the section (TrendSection::left_out). The fit takes the runs since the last
 /// maintenance step (LastMaintenanceStep). Throws InputError when the
