@@ -76,8 +76,12 @@ check("vertical allowable" in r.stdout and "lateral allowable" in r.stdout, "the
 # A response finding in detail shows the history of the predicted acceleration, not the long-wave peak.
 shown = re.findall(r'<div class="detail" id="finding-(\d+)">(.*?)(?=<div class="detail"|<h2)', r.stdout, re.S)
 resp = [body for fid, body in shown if int(fid) in response_ids]
-check(len(resp) > 0 and all("carbody_acc_z_ms2: 3 runs" in b and "carbody acc_z, max [m/s^2]" in b for b in resp),
+# Run 2 was recorded against the kilometre direction with a shorter response band: its
+# accelerations are not comparable, so the history has the other two runs and the report says why.
+check(len(resp) > 0 and all("carbody_acc_z_ms2: 2 runs" in b and "carbody acc_z, max [m/s^2]" in b for b in resp),
       f"{len(resp)} response details with the acceleration's history")
+check("trend of carbody_acc_z_ms2: run 2 was scored with" in r.stdout and "so it is left out" in r.stdout,
+      "the report says why run 2 is not in the acceleration's history")
 check(all("long_wave_peak_mm: 3 runs" in b for fid, b in shown if int(fid) not in response_ids),
       "geometry details with the long-wave history")
 check(not re.search(r'(src|href)="(https?:)?//', r.stdout), "nothing refers to the network")
