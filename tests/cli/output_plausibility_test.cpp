@@ -183,7 +183,7 @@ TEST_F(OutputPlausibility, SectionsTableAndCsvCarryTheBandStatisticsAndNaForBand
 TEST_F(OutputPlausibility, ADropoutOfTheLevelOverADefectIsNeitherValidNorOk) {
   // 4 km of the sample line with both rails' level missing over 102000-102400 m (the alignment
   // is there): the section is 0 % valid, its response not scored, the report's strip not "ok".
-  std::ifstream in("sample_data/line_a_up.csv");
+  std::ifstream in(std::string(TRACKWAVE_SOURCE_DIR) + "/sample_data/line_a_up.csv");
   ASSERT_TRUE(in.good());
   std::ofstream out(dir_ / "drop.csv");
   std::string line;
