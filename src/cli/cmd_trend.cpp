@@ -127,7 +127,7 @@ int RunTrend(const std::vector<std::string>& args, Context& ctx) {
                            s.section_end_m, s.values.size(), latest, num(s.fit.rate_per_year, "{:+.2f}"),
                            num(s.limit, "{:.2f}"), compare::ToString(s.fit.status), reaches);
     for (const auto& l : s.left_out)
-      ctx.out << fmt::format("      run {} ({}) left out: {}\n", l.run_id, l.date, l.reason);
+      ctx.out << fmt::format("          run {} ({}) left out: {}\n", l.run_id, l.date, l.reason);
   }
   if (!vm.count("all")) ctx.out << fmt::format("  ({} of {} sections shown; --all for every one)\n", shown, t.sections.size());
   if (withheld > 0)

@@ -58,8 +58,13 @@ struct TrendSection {
 /// A maintenance step (tamping, lifting) between two consecutive runs of a section's history:
 /// a fall of more than kStepFraction of the earlier value and more than the floor
 /// StepFloor(metric, limit). Track geometry does not get better on its own, so a fall can only
-/// come from measurement or from maintenance; the thresholds lie well above what measurement
-/// repeatability gives (docs/commands.md#trend).
+/// come from measurement or from maintenance. Measurement: on three runs of an untouched 15 km
+/// line with fresh noise, odometer offsets and stretch (148 pairs of consecutive runs), the
+/// peak fell by 21 % and 0.56 mm at most, the D1-D3 standard deviations by 5 % and 0.02 mm;
+/// a quarter, and a fifth of the limit (0.8 mm of 4 mm), stay above both, while a tamping
+/// removes half or more of a defect (the reviewer's case: 5.92 to 2.45 mm). The floor keeps a
+/// quarter of a background-sized value (1.2 to 0.9 mm) from reading as maintenance
+/// (docs/commands.md#trend).
 constexpr double kStepFraction = 0.25;
 /// The floor of a step as a share of the metric's limit (a metric with a limit).
 constexpr double kStepFloorOfLimit = 0.2;
