@@ -80,6 +80,20 @@ long long BeginRunAnalysis(store::Database& db, long long run_id, const Analysis
                           LabelsOf(plan, aligned));
 }
 
+void WarnOfLimitsDropped(const store::Database& db, long long run_id, const AnalysisPlan& plan,
+                         scoring::AnalysisResult& result) {
+  if (!plan.limits.limits.empty()) return;
+  const auto previous = db.LoadAnalysis(run_id);
+  if (!previous) return;
+  const auto config = nlohmann::json::parse(previous->config_json, nullptr, false);
+  const std::string file = config.is_object() ? config.value("limits", std::string()) : std::string();
+  if (file.empty()) return;
+  result.warnings.push_back(
+      fmt::format("the run's previous analysis also scored the defect limits of {}; this one scores none, so its "
+                  "isolated-defect findings are gone: give --limits {} to keep them",
+                  file, file));
+}
+
 RunAnalysis AnalyseRun(store::Database& db, long long run_id, const AnalysisPlan& plan) {
   if (!db.GetRun(run_id)) throw InputError(fmt::format("{}: no run with id {}", db.path(), run_id));
   RunAnalysis out;
@@ -88,6 +102,7 @@ RunAnalysis AnalyseRun(store::Database& db, long long run_id, const AnalysisPlan
   // sections and findings line up with the other runs of its track.
   bool aligned = false;
   out.result = AnalyseRecord(LoadAlignedRecord(db, run_id, &aligned), plan);
+  WarnOfLimitsDropped(db, run_id, plan, out.result);
   out.analysis_id = StoreRunAnalysis(db, run_id, out.result, plan, aligned);
   return out;
 }

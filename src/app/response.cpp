@@ -85,6 +85,7 @@ std::vector<RunScore> ScoreRuns(store::Database& db, const std::vector<long long
       RunAnalysis a;
       a.run_id = s.run_id;
       a.result = AnalyseRecord(record, plan);
+      WarnOfLimitsDropped(db, s.run_id, plan, a.result);
       std::optional<response::ResponseAnalysis> r;
       if (response_plan) r = ScoreRunResponse(record, *response_plan);  // before anything is stored
       store::WriteTransaction tx(db);

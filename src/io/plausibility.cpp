@@ -169,6 +169,18 @@ Plausibility CheckPlausibility(const RawTable& t) {
     // hundreds of samples is values in metres read as mm (a 1 mm wave written 0.001) or a dead,
     // constant channel. Below 0.05 mm the data could still be real: warned.
     const Moments m = FiniteMoments(v);
+    // Coverage. A channel missing in most rows (a failed sensor) is read, but its sections are
+    // not scored where it is missing: said once for the file, not left to a column of n/a.
+    if ((IsLongitudinalLevel(c) || IsAlignment(c)) && size >= 2 && m.count < 0.5 * static_cast<double>(size)) {
+      const auto valid = static_cast<std::size_t>(m.count);
+      out.warnings.push_back(
+          {"suspect_coverage", 0,
+           valid == 0 ? fmt::format("{}: no value in any of its {} rows is a number: a dead channel (its sections "
+                                    "have no statistics)", info.name, size)
+                      : fmt::format("{}: only {} of its {} values ({:.0f} %) are numbers: a failing sensor? sections "
+                                    "where it is missing are not scored", info.name, valid, size,
+                                    100.0 * m.count / static_cast<double>(size))});
+    }
     if (m.count < static_cast<double>(kStdCheckMinSamples)) continue;
     const auto count = static_cast<std::size_t>(m.count);
     const double sd = m.StandardDeviation();

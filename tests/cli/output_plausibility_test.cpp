@@ -72,6 +72,28 @@ TEST_F(OutputPlausibility, ReanalysingWithAVehicleKeepsTheStoredTableFindings) {
   EXPECT_NE(Run("analyze --help").out.find("--no-thresholds"), std::string::npos);
 }
 
+TEST_F(OutputPlausibility, ReanalysingWithoutTheLimitsSaysTheirFindingsAreGone) {
+  ASSERT_EQ(Run("ingest sample_data/line_a_up.csv -q --db " + Db()).status, 0);
+  auto r = Run("analyze --db " + Db() + " --run 1 --thresholds sample_data/thresholds_paper_table3.csv "
+               "--limits sample_data/limits_example.csv --line-speed-kmh 350");
+  ASSERT_EQ(r.status, 0) << r.err;
+  ASSERT_GT(Stored(1, "isolated_defect"), 0);
+  // The README's next step (--vehicle, no --limits) replaces the analysis: said, not silent.
+  r = Run("analyze --db " + Db() + " --run 1 --line-speed-kmh 350" + kVehicle);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(Stored(1, "isolated_defect"), 0);
+  EXPECT_NE(r.out.find("the run's previous analysis also scored the defect limits of sample_data/limits_example.csv; "
+                       "this one scores none, so its isolated-defect findings are gone: give --limits "
+                       "sample_data/limits_example.csv to keep them"),
+            std::string::npos)
+      << r.out;
+  // With the limits given again, no such warning.
+  r = Run("analyze --db " + Db() + " --run 1 --line-speed-kmh 350 --limits sample_data/limits_example.csv" + kVehicle);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_GT(Stored(1, "isolated_defect"), 0);
+  EXPECT_EQ(r.out.find("previous analysis also scored"), std::string::npos) << r.out;
+}
+
 TEST_F(OutputPlausibility, HelpPrintsDefaultsAsWritten) {
   // boost's default text of 0.6 was its 17-digit round trip, 0.59999999999999998.
   const auto r = Run("analyze --help");

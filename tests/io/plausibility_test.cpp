@@ -139,6 +139,23 @@ TEST(Plausibility, ADeadChannelIsRefusedButAShortFlatOneIsNotJudged) {
   EXPECT_NO_THROW(Read(Table(100, 0.25, "ll_left_mm,al_left_mm", [](int, double x) { return Wave(x) + ",0.31"; })));
 }
 
+TEST(Plausibility, AChannelMissingInMostRowsIsWarnedAndADeadOneSaysSo) {
+  // ll_right: no number at all; al_left: 30 % numbers; al_right: 60 % (no warning).
+  const auto text = Table(400, 0.25, "ll_left_mm,ll_right_mm,al_left_mm,al_right_mm", [](int i, double x) {
+    return Wave(x) + ",err," + (i % 10 < 3 ? Wave(x) : std::string("NaN")) + "," + (i % 10 < 6 ? Wave(x) : std::string(""));
+  });
+  const auto rec = Read(text);
+  std::vector<std::string> warned;
+  for (const auto& r : rec.repairs)
+    if (r.kind == "suspect_coverage") warned.push_back(r.detail);
+  ASSERT_EQ(warned.size(), 2u);
+  EXPECT_EQ(warned[0], "ll_right: no value in any of its 400 rows is a number: a dead channel (its sections have no "
+                       "statistics)");
+  EXPECT_EQ(warned[1], "al_left: only 120 of its 400 values (30 %) are numbers: a failing sensor? sections where it is "
+                       "missing are not scored");
+  EXPECT_TRUE(IsWarning(*Find(rec, "suspect_coverage")));
+}
+
 TEST(Plausibility, AnIsolatedSpikeIsMaskedAndCounted) {
   // The review's case: one 500 mm sample in a level channel.
   const auto rec = Read(Table(4000, 0.25, "ll_left_mm,ll_right_mm", [](int i, double x) {

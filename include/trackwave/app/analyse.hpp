@@ -62,6 +62,11 @@ struct RunAnalysis {
   scoring::AnalysisResult result;
 };
 
+/// A new analysis replaces the run's previous one: when that one scored defect limits and `plan`
+/// scores none, adds a warning to `result` saying its isolated-defect findings are gone.
+void WarnOfLimitsDropped(const store::Database& db, long long run_id, const AnalysisPlan& plan,
+                         scoring::AnalysisResult& result);
+
 /// Loads (on aligned chainage when a correction is stored), analyses and stores one run. Throws InputError when there is no such run.
 RunAnalysis AnalyseRun(store::Database& db, long long run_id, const AnalysisPlan& plan);
 

@@ -24,8 +24,9 @@ struct Plausibility {
   double median_step_m = 0;  ///< median |step| between successive rows (0: none)
 };
 
-/// A validation finding that changed nothing (kind "suspect_units"): kept with the repairs,
-/// shown as a warning.
+/// A validation finding that changed nothing (kind "suspect_units", or "suspect_coverage" for a
+/// level or alignment channel missing in half its rows or more): kept with the repairs, shown
+/// as a warning.
 inline bool IsWarning(const Repair& r) { return r.kind.rfind("suspect_", 0) == 0; }
 
 /// Refuses (InputError naming the file, line, channel, value and what was expected) a table whose
