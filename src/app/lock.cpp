@@ -3,11 +3,19 @@
 
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <signal.h>
 #include <sys/file.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <vector>
 
 #include "trackwave/core/error.hpp"
 #include "trackwave/store/database.hpp"
@@ -35,15 +43,98 @@ std::string ReadAll(int fd) {
   return text;
 }
 
+std::string HostName() {
+  char host[256] = "?";
+  gethostname(host, sizeof host - 1);
+  host[sizeof host - 1] = '\0';
+  return host;
+}
+
+// The pids holding a flock on the file (device, inode), from /proc/locks ("1: FLOCK  ADVISORY
+// WRITE 1234 fe:00:5309055 0 EOF"; the device as hex major:minor). Empty when it cannot tell.
+std::vector<long> FlockHolders(const std::string& path) {
+  std::vector<long> pids;
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) return pids;
+  const std::string id = fmt::format("{:02x}:{:02x}:{}", major(st.st_dev), minor(st.st_dev),
+                                     static_cast<unsigned long long>(st.st_ino));
+  std::ifstream locks("/proc/locks");
+  std::string line;
+  while (std::getline(locks, line)) {
+    std::istringstream in(line);
+    std::string n, kind, mode, access, dev;
+    long pid = 0;
+    if (!(in >> n >> kind)) continue;
+    if (kind == "->") in >> kind;  // a waiter, listed under the holder
+    if (!(in >> mode >> access >> pid >> dev)) continue;
+    if (kind == "FLOCK" && dev == id && line.find("->") == std::string::npos) pids.push_back(pid);
+  }
+  return pids;
+}
+
+// The process's command line, its arguments joined by spaces; empty if it is not running.
+std::string CommandLine(long pid) {
+  std::ifstream f(fmt::format("/proc/{}/cmdline", pid), std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  while (!text.empty() && text.back() == '\0') text.pop_back();
+  for (auto& c : text)
+    if (c == '\0') c = ' ';
+  return text;
+}
+
+std::string CommandName(long pid) {
+  std::ifstream f(fmt::format("/proc/{}/comm", pid));
+  std::string name;
+  std::getline(f, name);
+  return name.empty() ? "?" : name;
+}
+
+// "trackwave batch, pid N on HOST, since T" -> N and HOST (0 and empty if the text is not that).
+std::pair<long, std::string> NamedHolder(const std::string& text) {
+  const auto at = text.find("pid ");
+  if (at == std::string::npos) return {0, {}};
+  long pid = 0;
+  char host[256] = "";
+  if (std::sscanf(text.c_str() + at, "pid %ld on %255[^,]", &pid, host) < 1) return {0, {}};
+  return {pid, host};
+}
+
 }  // namespace
+
+std::string BatchLock::DescribeHolder(const std::string& db_path, const std::string& text) {
+  const std::string path = LockPath(db_path);
+  const auto [named_pid, named_host] = NamedHolder(text);
+  const std::vector<long> holders = FlockHolders(path);
+  const bool here = named_host == HostName();
+  bool named_holds = false;
+  if (!holders.empty()) {
+    for (long p : holders) named_holds = named_holds || (here && p == named_pid);
+  } else if (here && named_pid > 0) {
+    // No word from /proc/locks: believe the text while its pid is a running trackwave batch.
+    const std::string cmd = CommandLine(named_pid);
+    named_holds = cmd.find("trackwave") != std::string::npos && cmd.find("batch") != std::string::npos;
+  } else {
+    named_holds = !text.empty() && !here;  // another host's batch: nothing here to check it against
+  }
+  if (named_holds) return fmt::format("another batch ({})", text);
+  std::string who = "another process, not a trackwave batch";
+  if (!holders.empty()) {
+    who += fmt::format(" (pid {}, {}", holders.front(), CommandName(holders.front()));
+    for (std::size_t k = 1; k < holders.size(); ++k) who += fmt::format(", pid {}", holders[k]);
+    who += ")";
+  }
+  who += fmt::format(", holding {} with flock (a backup, say: docs/operations.md)", path);
+  if (text.empty()) return who;
+  const bool ended = here && named_pid > 0 && CommandLine(named_pid).empty();
+  return fmt::format("{}; the file's text is stale: {} ({})", who, text,
+                     ended ? fmt::format("pid {} is not running", named_pid) : "not the holder");
+}
 
 std::string BatchLock::LockPath(const std::string& db_path) { return db_path + ".lock"; }
 
 void BatchLock::Describe() {
-  char host[256] = "?";
-  gethostname(host, sizeof host - 1);
-  const std::string text =
-      fmt::format("trackwave batch, pid {} on {}, since {}\n", static_cast<long>(getpid()), host, store::UtcNowIso8601());
+  const std::string text = fmt::format("trackwave batch, pid {} on {}, since {}\n", static_cast<long>(getpid()),
+                                       HostName(), store::UtcNowIso8601());
   if (::ftruncate(fd_, 0) == 0) {
     [[maybe_unused]] const ssize_t ignored = ::pwrite(fd_, text.data(), text.size(), 0);
   }

@@ -133,12 +133,12 @@ int RunBatch(const std::vector<std::string>& args, Context& ctx) {
   std::string holder;
   std::optional<app::BatchLock> lock = app::BatchLock::TryAcquire(db_path, &holder);
   if (!lock && vm.count("wait")) {
-    ctx.Info(fmt::format("trackwave: waiting for the batch on {} ({})", db_path, holder.empty() ? "holder unknown" : holder));
+    ctx.Info(fmt::format("trackwave: {} is locked by {}: waiting", db_path, app::BatchLock::DescribeHolder(db_path, holder)));
     lock.emplace(app::BatchLock::Acquire(db_path));
   }
   if (!lock) {
-    ctx.err << fmt::format("trackwave: {} is locked by another batch ({}); give --wait to wait for it\n", db_path,
-                           holder.empty() ? "holder unknown" : holder);
+    ctx.err << fmt::format("trackwave: {} is locked by {}; give --wait to wait for it\n", db_path,
+                           app::BatchLock::DescribeHolder(db_path, holder));
     return 3;
   }
 

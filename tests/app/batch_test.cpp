@@ -174,7 +174,7 @@ TEST_F(Batch, AMoveThatFailsStopsTheBatchAndTheNextOneMovesWhatIsStored) {
   const auto s = ProcessInbox(db, options_);
   EXPECT_EQ(s.Count(BatchStatus::kQuarantined), 0);
   EXPECT_EQ(db.ListRuns().size(), 3u);  // b (and c_run if it was committed) not stored twice
-  for (const std::string f : {std::string("a_run.csv"), b, std::string("c_run.csv")})
+  for (const std::string& f : {std::string("a_run.csv"), b, std::string("c_run.csv")})
     EXPECT_TRUE(fs::exists(dir_ / "done" / f)) << f;
   EXPECT_TRUE(fs::is_empty(dir_ / "inbox"));
 }

@@ -2,7 +2,9 @@
 // trackwave batch end to end: exit statuses, the lock, the summary, and crash safety (the
 // batch killed with SIGKILL at many moments, then run again).
 #include <gtest/gtest.h>
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -128,6 +130,28 @@ TEST_F(BatchCli, ASecondBatchOnTheSameDatabaseExitsThreeOrWaits) {
   release.join();
   EXPECT_GE(std::chrono::steady_clock::now() - t0, std::chrono::milliseconds(400));
   EXPECT_TRUE(fs::exists(dir_ / "done" / "a.csv"));
+}
+
+// Another program holding DB.lock with flock (the backup recipe of docs/operations.md) leaves
+// the last batch's text in the file: the message says a process that is not a batch holds it
+// and that the text is stale, instead of naming a batch that has ended.
+TEST_F(BatchCli, ALockHeldByAnotherProgramIsNotBlamedOnTheLastBatch) {
+  ASSERT_EQ(Run("batch" + Dirs()), 0) << Err();  // leaves "trackwave batch, pid N ..." in the file
+  const std::string text = Slurp(Db() + ".lock");
+  ASSERT_NE(text.find("trackwave batch, pid "), std::string::npos) << text;
+  const int fd = ::open((Db() + ".lock").c_str(), O_RDWR | O_CLOEXEC);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);  // as flock(1) does: the text stays as it was
+  EXPECT_EQ(Run("batch" + Dirs()), 3);
+  const std::string err = Err();
+  EXPECT_EQ(err.find("locked by another batch"), std::string::npos) << err;
+  EXPECT_NE(err.find("locked by another process, not a trackwave batch (pid " + std::to_string(getpid())),
+            std::string::npos)
+      << err;
+  EXPECT_NE(err.find("the file's text is stale: trackwave batch, pid "), std::string::npos) << err;
+  EXPECT_NE(err.find("is not running"), std::string::npos) << err;
+  ::close(fd);
+  EXPECT_EQ(Run("batch" + Dirs()), 0) << Err();  // free again
 }
 
 // Kills the batch at many moments; after each kill the database holds only whole runs (run,

@@ -16,6 +16,14 @@ class BatchLock {
   /// Waits until the lock is free.
   static BatchLock Acquire(const std::string& db_path);
   static std::string LockPath(const std::string& db_path);
+  /// Who holds the lock of `db_path`, for a message "DB is locked by ...", given `text`, the lock
+  /// file's content (TryAcquire's `holder`). The text is what the last batch to take the lock
+  /// wrote; it names the holder only while that process holds the lock. Another program may hold
+  /// it with flock(1) (a backup, docs/operations.md), leaving the old text in place. So: the
+  /// holding pid is looked up in /proc/locks (else the named pid must be a running trackwave
+  /// batch on this host), and the result is "another batch (TEXT)", or "another process ...
+  /// (pid P, COMMAND) ...; the file's text is stale (TEXT)".
+  static std::string DescribeHolder(const std::string& db_path, const std::string& text);
 
   BatchLock(BatchLock&& other) noexcept;
   BatchLock& operator=(BatchLock&&) = delete;
