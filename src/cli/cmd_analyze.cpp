@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // trackwave analyze / findings / runs.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -51,6 +53,35 @@ std::string FindingLine(const scoring::Finding& f) {
   return fmt::format("  {:>6} {:<15} {:<9} {:>10.2f} m  {:>7.2f} mm  limit {:>5.2f} mm  ratio {:>4.2f}  {:.0f} km/h  {}",
                      scoring::SeverityName(f.severity), f.kind, Info(f.channel).name, f.chainage_m,
                      units::MToMm(f.value_m), units::MToMm(f.limit_m), f.ratio, units::MsToKmh(f.speed_ms), f.band);
+}
+
+// "runs 1-3, 7" (the stored run ids, consecutive ones as ranges), or "no runs".
+std::string StoredRunIds(const store::Database& db) {
+  std::vector<long long> ids;
+  for (const auto& r : db.ListRuns()) ids.push_back(r.id);
+  if (ids.empty()) return "no runs";
+  std::string out;
+  for (std::size_t k = 0; k < ids.size();) {
+    std::size_t e = k;
+    while (e + 1 < ids.size() && ids[e + 1] == ids[e] + 1) ++e;
+    out += (out.empty() ? "" : ", ") + (e == k ? std::to_string(ids[k]) : fmt::format("{}-{}", ids[k], ids[e]));
+    k = e + 1;
+  }
+  return (ids.size() == 1 ? "run " : "runs ") + out;
+}
+
+// Refuses a run id or a line name the database has no run of (exit 1), naming what it has: an
+// unknown run must not read as a run without defects.
+void RequireRunAndLine(const store::Database& db, std::optional<long long> run, const std::optional<std::string>& line) {
+  if (run && !db.GetRun(*run))
+    throw InputError(fmt::format("{}: no run with id {} (it has {})", db.path(), *run, StoredRunIds(db)));
+  if (!line) return;
+  std::vector<std::string> lines;
+  for (const auto& [l, track] : db.StoredLinesAndTracks())
+    if (std::find(lines.begin(), lines.end(), l) == lines.end()) lines.push_back(l);
+  if (std::find(lines.begin(), lines.end(), *line) != lines.end()) return;
+  throw InputError(fmt::format("{}: no runs of line \"{}\" ({})", db.path(), *line,
+                               lines.empty() ? "no run has a line name" : "lines: " + fmt::format("{}", fmt::join(lines, ", "))));
 }
 
 }  // namespace
@@ -183,6 +214,8 @@ int RunAnalyze(const std::vector<std::string>& args, Context& ctx) {
   std::vector<long long> run_ids;
   if (vm.count("all")) {
     for (const auto& r : db.ListRuns()) run_ids.push_back(r.id);
+    // Nothing to analyse is an error: an empty database given for a full one, not a success.
+    if (run_ids.empty()) throw InputError(fmt::format("{}: no runs stored: nothing to analyse (ingest a file first)", db.path()));
   } else {
     run_ids = vm["run"].as<std::vector<long long>>();
   }
@@ -280,6 +313,7 @@ int RunFindings(const std::vector<std::string>& args, Context& ctx) {
   if (vm.count("run")) run = vm["run"].as<long long>();
   if (vm.count("line")) line = vm["line"].as<std::string>();
   store::Database db(vm["db"].as<std::string>(), store::OpenMode::kReadOnly);
+  RequireRunAndLine(db, run, line);
   const auto rows = db.QueryFindings(run, line, min_sev);
   if (format == "json") {
     nlohmann::json arr = nlohmann::json::array();
@@ -335,20 +369,32 @@ int RunRuns(const std::vector<std::string>& args, Context& ctx) {
   std::optional<std::string> line;
   if (vm.count("line")) line = vm["line"].as<std::string>();
   store::Database db(vm["db"].as<std::string>(), store::OpenMode::kReadOnly);
+  RequireRunAndLine(db, std::nullopt, line);
+  const auto runs = db.ListRuns(line);
   nlohmann::json arr = nlohmann::json::array();
-  for (const auto& r : db.ListRuns(line)) {
-    if (format == "table") {
-      ctx.out << fmt::format("{:>4}  {:<12} {:>11.2f}-{:<11.2f} m  {:>8} samples  {} segment(s)  {:<10}  {}  [{}]\n", r.id,
-                             r.line.empty() ? "-" : r.line, r.chainage_start_m, r.chainage_end_m, r.sample_count,
-                             r.segment_count, r.travel_direction, r.source_file, r.channels);
-    } else {
+  if (format == "table") {
+    // One header line, then a run a line; line and track as wide as their longest value.
+    auto text = [](const std::string& v) { return v.empty() ? std::string("-") : v; };
+    auto span = [](const store::RunSummary& r) { return fmt::format("{:.2f}-{:.2f}", r.chainage_start_m, r.chainage_end_m); };
+    std::size_t wl = 4, wt = 5, wc = 10;
+    for (const auto& r : runs)
+      wl = std::max(wl, text(r.line).size()), wt = std::max(wt, text(r.track).size()), wc = std::max(wc, span(r).size());
+    ctx.out << fmt::format("{:>4}  {:<{}}  {:<{}}  {:<10}  {:>{}}  {:>8}  {:>8}  {:<10}  {}  [{}]\n", "id", "line", wl,
+                           "track", wt, "date", "chainage_m", wc, "samples", "segments", "direction", "source", "channels");
+    for (const auto& r : runs)
+      ctx.out << fmt::format("{:>4}  {:<{}}  {:<{}}  {:<10}  {:>{}}  {:>8}  {:>8}  {:<10}  {}  [{}]\n", r.id, text(r.line),
+                             wl, text(r.track), wt, text(r.recorded_date), span(r), wc, r.sample_count, r.segment_count,
+                             r.travel_direction, r.source_file, r.channels);
+    if (runs.empty()) ctx.out << fmt::format("(no runs stored in {})\n", db.path());
+  }
+  for (const auto& r : runs) {
+    if (format == "json")
       arr.push_back({{"id", r.id}, {"source_file", r.source_file}, {"source_sha256", r.source_sha256},
                      {"ingested_at", r.ingested_at}, {"profile", r.profile}, {"line", r.line}, {"track", r.track},
                      {"travel_direction", r.travel_direction}, {"chainage_start_m", r.chainage_start_m},
                      {"chainage_end_m", r.chainage_end_m}, {"spacing_m", r.spacing_m}, {"samples", r.sample_count},
                      {"segments", r.segment_count}, {"channels", r.channels}, {"recorded_date", r.recorded_date},
                      {"vehicle", r.vehicle}});
-    }
   }
   if (format == "json") ctx.out << nlohmann::json{{"runs", arr}}.dump(2) << "\n";
   return 0;

@@ -278,4 +278,78 @@ TEST_F(QueryCommands, ReadOnlyCommandsReadADatabaseInAReadOnlyDirectory) {
   fs::permissions(ro, fs::perms::owner_all);
 }
 
+// Item 3 (repro 8): an unknown run or line is an error naming what the database has, as in
+// sections, report, align and trend; it read as "0 findings" with exit 0, like a clean run.
+TEST_F(QueryCommands, AnUnknownRunOrLineIsAnErrorNamingWhatIsStored) {
+  ASSERT_EQ(Run("ingest sample_data/line_a_up.csv --db " + Db()).status, 0);
+  ASSERT_EQ(Run("ingest sample_data/line_a_down_cn_gbk.csv --db " + Db()).status, 0);
+  struct Case {
+    std::string args, message;
+  };
+  for (const auto& c : std::vector<Case>{
+           {"findings --db " + Db() + " --run 99", Db() + ": no run with id 99 (it has runs 1-2)"},
+           {"findings --db " + Db() + " --line NOPE", Db() + ": no runs of line \"NOPE\" (lines: HSR-A)"},
+           {"findings --db " + Db() + " --run 1 --line NOPE --format csv", "no runs of line \"NOPE\""},
+           {"runs --db " + Db() + " --line NOPE --format json", Db() + ": no runs of line \"NOPE\" (lines: HSR-A)"}}) {
+    const auto r = Run(c.args);
+    EXPECT_EQ(r.status, 1) << c.args;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << "\n" << r.err;
+    EXPECT_EQ(r.out, "") << c.args;
+  }
+  // Known ones: exit 0, also when the run has no findings (not analysed).
+  auto r = Run("findings --db " + Db() + " --run 2 --line HSR-A");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("0 findings"), std::string::npos) << r.out;
+  EXPECT_EQ(Run("runs --db " + Db() + " --line HSR-A").status, 0);
+  // analyze --all with no runs stored says so, exit 1 (a database with a threshold table only).
+  ASSERT_EQ(Run("thresholds --vehicle sample_data/vehicles/crh380.toml --speeds 350 --wavelengths 90:120:10 --db " +
+                Db("empty.db")).status, 0);
+  r = Run("analyze --db " + Db("empty.db") + " --all --line-speed-kmh 350");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find(Db("empty.db") + ": no runs stored: nothing to analyse"), std::string::npos) << r.err;
+  r = Run("runs --db " + Db("empty.db"));
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("(no runs stored in " + Db("empty.db") + ")"), std::string::npos) << r.out;
+}
+
+// Item 6: the runs table has a header and gives the track and the recording date.
+TEST_F(QueryCommands, RunsTableHasAHeaderTrackAndDate) {
+  ASSERT_EQ(Run("ingest sample_data/line_a_up.csv --db " + Db()).status, 0);
+  ASSERT_EQ(Run("ingest sample_data/line_a_down_cn_gbk.csv --db " + Db() + " --track down").status, 0);
+  const auto r = Run("runs --db " + Db());
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::istringstream lines(r.out);
+  std::string header, first, second;
+  std::getline(lines, header);
+  std::getline(lines, first);
+  std::getline(lines, second);
+  auto words = [](const std::string& line) {
+    std::istringstream in(line);
+    std::vector<std::string> w;
+    for (std::string x; in >> x;) w.push_back(x);
+    return w;
+  };
+  const std::vector<std::string> h = words(header);
+  ASSERT_GE(h.size(), 8u) << header;
+  EXPECT_EQ(std::vector<std::string>(h.begin(), h.begin() + 8),
+            (std::vector<std::string>{"id", "line", "track", "date", "chainage_m", "samples", "segments", "direction"}));
+  const auto a = words(first), b = words(second);
+  ASSERT_GE(a.size(), 8u) << first;
+  ASSERT_GE(b.size(), 8u) << second;
+  EXPECT_EQ(a[0], "1");
+  EXPECT_EQ(a[1], "HSR-A");
+  EXPECT_EQ(a[2], "up");  // from the file's comments
+  EXPECT_EQ(a[3], "2026-11-20");
+  EXPECT_EQ(a[4], "100000.00-112000.00");
+  EXPECT_EQ(b[2], "down");  // --track
+  EXPECT_EQ(b[3], "2026-11-21");
+  EXPECT_EQ(b[7], "decreasing");
+  // Columns line up: each value ends where its header does (right-aligned) or starts there.
+  EXPECT_EQ(header.find("chainage_m") + std::string("chainage_m").size(), first.find("112000.00") + 9) << header << "\n" << first;
+  // JSON keeps its fields.
+  const auto j = Run("runs --db " + Db() + " --format json");
+  EXPECT_NE(j.out.find("\"recorded_date\": \"2026-11-20\""), std::string::npos) << j.out;
+  EXPECT_NE(j.out.find("\"track\": \"down\""), std::string::npos);
+}
+
 }  // namespace
