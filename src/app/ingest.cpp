@@ -82,6 +82,10 @@ std::vector<std::string> IngestWarnings(const PreparedRun& run, long long run_id
   if (run.resolvable.Empty())
     out.push_back(fmt::format("run {} resolves no wavelength ({}): none of its band statistics or scores can be trusted",
                               run_id, run.resolvable.source));
+  if (!run.record.metadata.count("date"))
+    out.push_back(fmt::format("run {} has no date (none in the file or its name, no --date): trend leaves it out "
+                              "until it has one (ingest the file again with --date YYYY-MM-DD)",
+                              run_id));
   return out;
 }
 
@@ -200,6 +204,19 @@ IngestOutcome IngestFile(store::Database& db, const std::string& path, const io:
     IngestOutcome out;
     out.run_id = *existing;
     out.duplicate = true;
+    // --date for a file stored without one dates its run (what trend asks for); a run that has
+    // a date keeps it: its trends and alignment were made on it.
+    if (auto d = overrides.find("date"); d != overrides.end()) {
+      const auto run = db.GetRun(*existing);
+      if (run && run->recorded_date.empty()) {
+        db.SetRunDate(*existing, d->second);
+        out.dated = d->second;
+      } else if (run && run->recorded_date != d->second) {
+        throw InputError(fmt::format("{}: already ingested as run {} recorded {}; --date {} is not applied (a run's "
+                                     "date, once known, is kept: its trends and alignment were made on it)",
+                                     path, *existing, run->recorded_date, d->second));
+      }
+    }
     return out;
   }
   return StoreRun(db, PrepareRun(path, profile, overrides, sha));

@@ -125,7 +125,7 @@ TrendResult ComputeTrend(const store::Database& db, const TrendRequest& req) {
       continue;
     }
     if (r.recorded_date.empty()) {
-      out.warnings.push_back(fmt::format("run {} has no date: left out (ingest it with --date YYYY-MM-DD)", r.id));
+      out.warnings.push_back(fmt::format("run {} has no date: left out (date it: trackwave ingest FILE --date YYYY-MM-DD --db DB, with the file it came from)", r.id));
       continue;
     }
     std::optional<store::StoredResponse> response;

@@ -91,9 +91,14 @@ int RunIngest(const std::vector<std::string>& args, Context& ctx) {
       if (outcome.duplicate) {
         item["status"] = "duplicate";
         item["run_id"] = outcome.run_id;
+        if (!outcome.dated.empty()) item["dated"] = outcome.dated;
         ctx.ProgressDone();
         if (format == "table")
-          ctx.out << fmt::format("{}: already ingested as run {} (same SHA-256); nothing added\n", file, outcome.run_id);
+          ctx.out << (outcome.dated.empty()
+                          ? fmt::format("{}: already ingested as run {} (same SHA-256); nothing added\n", file,
+                                        outcome.run_id)
+                          : fmt::format("{}: already ingested as run {} (same SHA-256), which had no date: dated {}\n",
+                                        file, outcome.run_id, outcome.dated));
         report.push_back(item);
         continue;
       }

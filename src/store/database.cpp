@@ -440,6 +440,15 @@ std::optional<RunSummary> Database::GetRun(long long id) const {
   });
 }
 
+void Database::SetRunDate(long long run_id, const std::string& date) {
+  Guarded(path_, fmt::format("dating run {}", run_id), [&] {
+    SQLite::Statement u(*db_, "UPDATE runs SET recorded_date = ? WHERE id = ? AND (recorded_date IS NULL OR recorded_date = '')");
+    u.bind(1, date);
+    u.bind(2, static_cast<int64_t>(run_id));
+    if (u.exec() != 1) throw std::logic_error(fmt::format("run {} is not an undated run", run_id));
+  });
+}
+
 std::vector<RunSummary> Database::ListRuns(const std::optional<std::string>& line) const {
   return Guarded(path_, "listing runs", [&] {
     SQLite::Statement q(*db_, std::string(kSummarySelect) + (line ? " WHERE line = ?" : "") + " ORDER BY id");

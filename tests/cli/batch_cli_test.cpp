@@ -60,7 +60,7 @@ class BatchCli : public ::testing::Test {
   std::string Err() const { return Slurp(dir_ / "stderr"); }
   std::string Db() const { return (dir_ / "t.db").string(); }
   void Track(const std::string& name, double amp_mm, double start_m, int rows = 4001) {
-    trackwave::testing::WriteWaveTrack(dir_ / "inbox" / name, amp_mm, start_m, rows);
+    trackwave::testing::WriteWaveTrack(dir_ / "inbox" / name, amp_mm, start_m, rows, "# date: 2026-12-01\n");  // dated: no warning
   }
   fs::path dir_;
 };

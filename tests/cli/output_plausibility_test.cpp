@@ -94,6 +94,30 @@ TEST_F(OutputPlausibility, ReanalysingWithoutTheLimitsSaysTheirFindingsAreGone) 
   EXPECT_EQ(r.out.find("previous analysis also scored"), std::string::npos) << r.out;
 }
 
+TEST_F(OutputPlausibility, AnUndatedRunIsDatedByIngestingItsFileAgainWithADate) {
+  // The repeat run's date is only in its file name (which the canonical profile does not read).
+  const std::string undated = (dir_ / "repeat.csv").string();
+  fs::copy_file(std::string(TRACKWAVE_SOURCE_DIR) + "/sample_data/line_a_up_20261218.csv", undated);
+  ASSERT_EQ(Run("ingest " + undated + " -q --db " + Db()).status, 0);
+  auto r = Run("runs --db " + Db() + " --format json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  ASSERT_EQ(nlohmann::json::parse(r.out)["runs"][0].value("recorded_date", std::string()), "") << r.out;
+  r = Run("ingest " + undated + " --date 2026-12-18 --db " + Db());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("already ingested as run 1 (same SHA-256), which had no date: dated 2026-12-18"),
+            std::string::npos) << r.out;
+  r = Run("runs --db " + Db() + " --format json");
+  EXPECT_EQ(nlohmann::json::parse(r.out)["runs"][0]["recorded_date"], "2026-12-18") << r.out;
+  // Once known, a date is kept: another one is an error; the same one is nothing to do.
+  r = Run("ingest " + undated + " --date 2026-12-19 --db " + Db());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("already ingested as run 1 recorded 2026-12-18; --date 2026-12-19 is not applied"),
+            std::string::npos) << r.err;
+  r = Run("ingest " + undated + " --date 2026-12-18 --db " + Db());
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("nothing added"), std::string::npos) << r.out;
+}
+
 TEST_F(OutputPlausibility, HelpPrintsDefaultsAsWritten) {
   // boost's default text of 0.6 was its 17-digit round trip, 0.59999999999999998.
   const auto r = Run("analyze --help");

@@ -68,6 +68,7 @@ struct IngestOutcome {
   long long run_id = 0;
   bool duplicate = false;            ///< the same content was stored before: nothing added
   std::optional<PreparedRun> run;    ///< what was stored (empty for a duplicate)
+  std::string dated;                 ///< a duplicate whose undated run --date dated: the date
 };
 
 /// What ingest warns of for a new run, stored as `run_id`, without the file's name: each

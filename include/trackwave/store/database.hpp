@@ -221,6 +221,8 @@ class Database {
   long long InsertRun(const RunProvenance& provenance, const TrackRecord& record,
                       const EncodedRecord* encoded = nullptr);
   std::optional<RunSummary> GetRun(long long id) const;
+  /// Dates an undated run (recorded_date empty); a run's date once known is not changed.
+  void SetRunDate(long long run_id, const std::string& date);
   std::vector<RunSummary> ListRuns(const std::optional<std::string>& line = std::nullopt) const;
   /// Each (line, track) that has a stored run with a line name, once (track "" when none).
   std::vector<std::pair<std::string, std::string>> StoredLinesAndTracks() const;
