@@ -209,50 +209,97 @@ TEST_F(BatchCli, KilledAtAnyMomentTheNextBatchFinishesTheWork) {
   EXPECT_EQ(db.execAndGet("SELECT COUNT(*) FROM runs").getInt(), 8);
 }
 
+// A 400 km file (1.6 million rows): long enough to read and analyse that a test sees the batch
+// still at work on it after the files before it are done.
+void WriteLongTrack(const fs::path& file) {
+  constexpr double kPi = 3.14159265358979323846;
+  std::ofstream s(file, std::ios::binary);
+  s << "chainage_m,ll_left_mm,ll_right_mm,al_left_mm,al_right_mm,speed_kmh\n";
+  s.setf(std::ios::fixed);
+  s.precision(2);
+  for (int i = 0; i < 1600000; ++i) {
+    const double x = 20000.0 + 0.25 * i;
+    s << x << ',' << std::sin(2 * kPi * x / 110.0) << ',' << 0.4 * std::sin(2 * kPi * x / 47.0) << ','
+      << 0.3 * std::cos(2 * kPi * x / 63.0) << ',' << 0.2 * std::sin(2 * kPi * x / 31.0) << ",300\n";
+  }
+}
+
+class BatchCliLive : public BatchCli {
+ protected:
+  // Starts the command in the background (stdout and stderr to files, as under cron).
+  void Start(const std::string& args) {
+    pid_ = fork();
+    ASSERT_GE(pid_, 0);
+    if (pid_ == 0) {
+      execl("/bin/sh", "sh", "-c", Command(args).c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+  }
+  // Whether `text` appeared on its stdout while it was still running (polled every 2 ms).
+  bool SeenWhileRunning(const std::string& text) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    while (std::chrono::steady_clock::now() < deadline) {
+      if (Out().find(text) != std::string::npos) return waitpid(pid_, &status_, WNOHANG) == 0;
+      if (waitpid(pid_, &status_, WNOHANG) == pid_) {
+        ended_ = true;
+        return false;  // ended before the text showed
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    return false;
+  }
+  int Wait() {
+    if (!ended_) waitpid(pid_, &status_, 0);
+    ended_ = true;
+    return status_;
+  }
+  void TearDown() override {
+    if (pid_ > 0 && !ended_) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, &status_, 0);
+    }
+    BatchCli::TearDown();
+  }
+  pid_t pid_ = -1;
+  int status_ = 0;
+  bool ended_ = false;
+};
+
 // stdout to a file is block-buffered: each file's lines are flushed as it is done, so a batch
 // stopped by SIGTERM (systemd stop, cron) keeps in its log the lines of the files it stored.
 // The first file is small, the second 400 km long: its line must appear while the batch still
 // works on the second (before, every line came at the end, and the kill lost them all).
-TEST_F(BatchCli, AKilledBatchKeepsTheLinesOfTheFilesItFinished) {
+TEST_F(BatchCliLive, AKilledBatchKeepsTheLinesOfTheFilesItFinished) {
   Track("a.csv", 1.0, 10000);
-  {
-    constexpr double kPi = 3.14159265358979323846;
-    std::ofstream s(dir_ / "inbox" / "b.csv", std::ios::binary);
-    s << "chainage_m,ll_left_mm,ll_right_mm,al_left_mm,al_right_mm,speed_kmh\n";
-    s.setf(std::ios::fixed);
-    s.precision(2);
-    for (int i = 0; i < 1600000; ++i) {
-      const double x = 20000.0 + 0.25 * i;
-      s << x << ',' << std::sin(2 * kPi * x / 110.0) << ',' << 0.4 * std::sin(2 * kPi * x / 47.0) << ','
-        << 0.3 * std::cos(2 * kPi * x / 63.0) << ',' << 0.2 * std::sin(2 * kPi * x / 31.0) << ",300\n";
-    }
+  WriteLongTrack(dir_ / "inbox" / "b.csv");
+  Start("batch" + Dirs() + " --thresholds sample_data/thresholds_paper_table3.csv --line-speed-kmh 300 --jobs 1");
+  const bool seen = SeenWhileRunning("a.csv: run 1,");
+  if (seen) {
+    kill(pid_, SIGTERM);
+    EXPECT_TRUE(WIFSIGNALED(Wait()));
   }
-  const std::string args = "batch" + Dirs() + " --thresholds sample_data/thresholds_paper_table3.csv --line-speed-kmh 300 --jobs 1";
-  const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    execl("/bin/sh", "sh", "-c", Command(args).c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  bool seen_while_running = false;
-  int status = 0;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (std::chrono::steady_clock::now() < deadline) {
-    if (Out().find("a.csv: run 1,") != std::string::npos) {
-      seen_while_running = waitpid(pid, &status, WNOHANG) == 0;
-      break;
-    }
-    if (waitpid(pid, &status, WNOHANG) == pid) break;  // ended before its first line showed
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
-  if (seen_while_running) {
-    kill(pid, SIGTERM);
-    waitpid(pid, &status, 0);
-    EXPECT_TRUE(WIFSIGNALED(status));
-  }
-  EXPECT_TRUE(seen_while_running) << "the first file's line came only when the batch ended:\n" << Out();
+  EXPECT_TRUE(seen) << "the first file's line came only when the batch ended:\n" << Out();
   EXPECT_NE(Out().find("a.csv: run 1,"), std::string::npos) << Out();
   EXPECT_TRUE(fs::exists(dir_ / "inbox" / "b.csv"));  // killed while working on it
+}
+
+// A summary that cannot be written after all (here: a directory made where it goes while the
+// batch runs) fails the batch (exit 1), but every file's line and the summary line are printed.
+TEST_F(BatchCliLive, ASummaryThatFailsAfterTheBatchLeavesEveryLinePrinted) {
+  Track("a.csv", 1.0, 10000);
+  WriteLongTrack(dir_ / "inbox" / "b.csv");
+  const fs::path summary = dir_ / "s.json";
+  Start("batch" + Dirs() + " --thresholds sample_data/thresholds_paper_table3.csv --line-speed-kmh 300 --jobs 1 " +
+        "--summary " + summary.string());
+  ASSERT_TRUE(SeenWhileRunning("a.csv: run 1,")) << Out();
+  fs::create_directories(summary / "x");
+  const int status = Wait();
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  EXPECT_NE(Out().find("b.csv: run 2,"), std::string::npos) << Out();
+  EXPECT_NE(Out().find("2 files: 2 ingested"), std::string::npos) << Out();
+  EXPECT_NE(Err().find(summary.string()), std::string::npos) << Err();
+  EXPECT_TRUE(fs::exists(dir_ / "done" / "b.csv"));
 }
 
 // --summary is checked with the other options: a path that cannot be written is a usage error
