@@ -315,6 +315,17 @@ int RunFindings(const std::vector<std::string>& args, Context& ctx) {
   store::Database db(vm["db"].as<std::string>(), store::OpenMode::kReadOnly);
   RequireRunAndLine(db, run, line);
   const auto rows = db.QueryFindings(run, line, min_sev);
+  // Runs in scope never analysed: their findings are unknown, not none.
+  std::vector<long long> unanalysed;
+  for (const auto& r : db.ListRuns(line))
+    if ((!run || r.id == *run) && !db.LoadAnalysis(r.id)) unanalysed.push_back(r.id);
+  const std::string not_analysed =
+      unanalysed.empty() ? std::string()
+      : unanalysed.size() == 1
+          ? fmt::format("run {} is not analysed, so its findings are unknown, not none: `trackwave analyze --db {} "
+                        "--run {}` scores it", unanalysed[0], db.path(), unanalysed[0])
+          : fmt::format("runs {} are not analysed, so their findings are unknown, not none: `trackwave analyze --db {} "
+                        "--run ID` scores a run", fmt::join(unanalysed, ", "), db.path());
   if (format == "json") {
     nlohmann::json arr = nlohmann::json::array();
     for (const auto& s : rows) {
@@ -324,8 +335,9 @@ int RunFindings(const std::vector<std::string>& args, Context& ctx) {
       j["line"] = s.line;
       arr.push_back(j);
     }
-    ctx.out << nlohmann::json{{"findings", arr}}.dump(2) << "\n";
+    ctx.out << nlohmann::json{{"findings", arr}, {"runs_not_analysed", unanalysed}}.dump(2) << "\n";
   } else if (format == "csv") {
+    if (!not_analysed.empty()) ctx.err << "trackwave: warning: " << not_analysed << "\n";
     // Each finding in its own unit: geometry findings in value_mm/limit_mm, response findings
     // (carbody accelerations) in value_ms2/limit_ms2, the other pair empty (docs/commands.md).
     ctx.out << "id,run_id,line,kind,channel,band,section_start_m,section_end_m,chainage_m,value_mm,limit_mm,ratio,"
@@ -345,6 +357,7 @@ int RunFindings(const std::vector<std::string>& args, Context& ctx) {
     }
   } else {
     ctx.out << fmt::format("{} findings in {}\n", rows.size(), db.path());
+    if (!not_analysed.empty()) ctx.out << "note: " << not_analysed << "\n";
     long long last_run = -1;
     for (const auto& s : rows) {
       if (s.run_id != last_run) {

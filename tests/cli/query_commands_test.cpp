@@ -296,10 +296,20 @@ TEST_F(QueryCommands, AnUnknownRunOrLineIsAnErrorNamingWhatIsStored) {
     EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << "\n" << r.err;
     EXPECT_EQ(r.out, "") << c.args;
   }
-  // Known ones: exit 0, also when the run has no findings (not analysed).
+  // Known ones: exit 0; a run never analysed is named as such (its findings are unknown, not none).
   auto r = Run("findings --db " + Db() + " --run 2 --line HSR-A");
   EXPECT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.out.find("0 findings"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("0 findings in " + Db() + "\nnote: run 2 is not analysed, so its findings are unknown"),
+            std::string::npos)
+      << r.out;
+  ASSERT_EQ(Run("analyze --db " + Db() + " --run 1 --thresholds sample_data/thresholds_paper_table3.csv "
+                "--line-speed-kmh 350").status, 0);
+  r = Run("findings --db " + Db() + " --format json");
+  EXPECT_NE(r.out.find("\"runs_not_analysed\": [\n    2\n  ]"), std::string::npos) << r.out;
+  r = Run("findings --db " + Db() + " --format csv");
+  EXPECT_NE(r.err.find("warning: run 2 is not analysed"), std::string::npos) << r.err;
+  r = Run("findings --db " + Db() + " --run 1");
+  EXPECT_EQ(r.out.find("not analysed"), std::string::npos) << r.out;
   EXPECT_EQ(Run("runs --db " + Db() + " --line HSR-A").status, 0);
   // analyze --all with no runs stored says so, exit 1 (a database with a threshold table only).
   ASSERT_EQ(Run("thresholds --vehicle sample_data/vehicles/crh380.toml --speeds 350 --wavelengths 90:120:10 --db " +
