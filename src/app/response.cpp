@@ -86,6 +86,12 @@ std::vector<RunScore> ScoreRuns(store::Database& db, const std::vector<long long
       a.run_id = s.run_id;
       a.result = AnalyseRecord(record, plan);
       WarnOfLimitsDropped(db, s.run_id, plan, a.result);
+      // The analysis's advice to give a table or a vehicle: with a vehicle it only needs the first.
+      if (response_plan)
+        for (auto& w : a.result.warnings)
+          if (w.rfind("long-wave scoring skipped", 0) == 0)
+            w = "long-wave scoring skipped: no threshold table (give --thresholds or --threshold-table for it); the "
+                "sections are scored by the vehicle's predicted response";
       std::optional<response::ResponseAnalysis> r;
       if (response_plan) r = ScoreRunResponse(record, *response_plan);  // before anything is stored
       store::WriteTransaction tx(db);

@@ -398,27 +398,26 @@ AnalysisResult AnalyzeRecord(const TrackRecord& record, const ThresholdTable& th
   }
   result.section_count = static_cast<std::size_t>(last - first + 1);
   {
-    // One warning for the edge flags: each band's settling length and the flagged sections of
-    // the longest one (they include every other band's).
+    // One warning for the edge flags: each band's settling length and the sections flagged in
+    // any band (a band's settling length grows with its longest wavelength and its order, so no
+    // one band's sections hold all the others').
     std::map<std::string, double> settle_by_band;
-    std::map<double, bool> flagged;  // section start -> flagged in the longest band
-    double longest = 0;
+    std::map<double, bool> flagged;  // section start -> flagged in some band
     for (const auto& s : result.stats) {
       if (std::isnan(s.std_m)) continue;
       const std::string label = fmt::format("{} ({:g}-{:g} m)", s.band, s.min_wavelength_m, s.max_wavelength_m);
       settle_by_band[label] = FilterSettlingLength(dsp::Band::Range(s.min_wavelength_m, s.max_wavelength_m));
-      longest = std::max(longest, s.max_wavelength_m);
+      if (s.near_edge) flagged[s.section_start_m] = true;
     }
-    for (const auto& s : result.stats)
-      if (s.near_edge && s.max_wavelength_m == longest) flagged[s.section_start_m] = true;
     if (!flagged.empty()) {
       std::string lengths, sections;
       for (const auto& [label, m] : settle_by_band) lengths += fmt::format("{}{}: {:.0f} m", lengths.empty() ? "" : ", ", label, m);
       for (const auto& [start, f] : flagged) sections += fmt::format("{}{:.0f}", sections.empty() ? "" : ", ", start);
+      const bool one = flagged.size() == 1;
       result.warnings.push_back(fmt::format(
-          "{} sections lie within a band filter's settling length of a record end or gap ({}): their statistics are "
-          "biased by the filter's edge, kept and flagged near_edge (sections starting at {} m)",
-          flagged.size(), lengths, sections));
+          "{} section{} within a band filter's settling length of a record end or gap ({}): {} statistics are "
+          "biased by the filter's edge, kept and flagged near_edge (section{} starting at {} m)",
+          flagged.size(), one ? " lies" : "s lie", lengths, one ? "its" : "their", one ? "" : "s", sections));
     }
   }
   const auto sys_max = record.metadata.find("wavelength_max_m");

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <set>
 
 #include "trackwave/dsp/generator.hpp"
 #include "trackwave/scoring/analysis.hpp"
@@ -64,9 +65,15 @@ TEST(EdgeFlag, SectionsNearTheEndsAreFlaggedAndTheOthersMatchTheUncutRecord) {
   EXPECT_GT(worst_flagged, 2 * worst_unflagged);
   std::printf("D3 std against the uncut record: flagged sections up to %.4f, the others up to %.4f\n", worst_flagged,
               worst_unflagged);
+  // The warning counts every section flagged in some band (before: those of the band with the
+  // longest wavelength only, 1 where `sections` starred 9).
+  std::set<double> any_band;
+  for (const auto& s : cut.stats)
+    if (s.near_edge) any_band.insert(s.section_start_m);
   bool warned = false;
   for (const auto& w : cut.warnings)
-    warned |= w.find("sections lie within a band filter's settling length of a record end or gap") != std::string::npos &&
+    warned |= w.rfind(std::to_string(any_band.size()) + " sections lie within a band filter's settling length of a "
+                      "record end or gap", 0) == 0 &&
               w.find("D3 (70-150 m): 287 m") != std::string::npos;
   EXPECT_TRUE(warned);
 }
