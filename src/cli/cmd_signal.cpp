@@ -197,7 +197,8 @@ int RunSpectrum(const std::vector<std::string>& args, Context& ctx) {
   const auto format = CheckFormat(vm["format"].as<std::string>(), {"csv", "json"});
   if (vm.count("list")) {
     for (const auto& m : dsp::SpectrumModels())
-      ctx.out << fmt::format("{:<26} {:g}-{:g} m  {} [{}]\n", m.name, m.min_wavelength_m, m.max_wavelength_m,
+      ctx.out << fmt::format("{:<26} {:<15} {} [{}]\n", m.name,
+                             fmt::format("{:g}-{:g} m", m.min_wavelength_m, m.max_wavelength_m),
                              m.description, m.citation);
     return 0;
   }
@@ -252,6 +253,13 @@ int RunGenerate(const std::vector<std::string>& args, Context& ctx) {
   if (Info(ch).quantity != Quantity::kLength) throw UsageError("--channel: expected a geometry channel");
   const double dx = vm["spacing-m"].as<double>(), len = vm["length-m"].as<double>();
   if (!(dx > 0) || !(len > 2 * dx)) throw UsageError("--spacing-m/--length-m: expected 0 < 2 spacing < length");
+  // 5e7 samples (12 500 km at 0.25 m, 400 MB of values and as much for the FFT): past that a
+  // line is generated in pieces, one seed each.
+  constexpr double kMaxSamples = 5e7;
+  if (len / dx > kMaxSamples)
+    throw UsageError(fmt::format("--length-m {:g} at --spacing-m {:g}: {:.3g} samples, expected at most {:g} (e.g. "
+                                 "{:g} km at 0.25 m): generate a long line in pieces",
+                                 len, dx, len / dx, kMaxSamples, kMaxSamples * 0.25 / 1000));
   const auto n = static_cast<std::size_t>(std::floor(len / dx)) + 1;
   const auto x = dsp::GenerateIrregularity([&](double f) { return model->Density(f); }, n, dx,
                                            1.0 / model->max_wavelength_m, 1.0 / model->min_wavelength_m,

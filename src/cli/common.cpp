@@ -37,6 +37,13 @@ po::variables_map ParseArgs(const CommandSpec& spec, const std::vector<std::stri
       throw HelpShown{};
     }
     po::notify(vm);
+  } catch (const po::required_option& e) {
+    // A missing positional argument is no "--files" to the user: named by what it is.
+    const std::string name = e.get_option_name();
+    if (positional && positional->max_total_count() > 0 && name == "--" + positional->name_for_position(0))
+      if (const auto* o = options.find_nothrow(name.substr(2), false))
+        throw UsageError(fmt::format("{}: no {} given (usage: {})", spec.name, o->description(), spec.usage));
+    throw UsageError(fmt::format("{}: {} (see trackwave {} --help)", spec.name, e.what(), spec.name));
   } catch (const po::error& e) {
     throw UsageError(fmt::format("{}: {} (see trackwave {} --help)", spec.name, e.what(), spec.name));
   }

@@ -11,6 +11,7 @@
 #include <cstring>
 #include <condition_variable>
 #include <deque>
+#include <filesystem>
 #include <future>
 #include <fstream>
 #include <limits>
@@ -845,6 +846,10 @@ TrackRecord BuildRecord(RawTable t, const RepairOptions& options) {
 }
 
 std::string ReadFileBytes(const std::string& path) {
+  // A directory opens as a stream on Linux and "has" a size near 2^63: said, not an allocation error.
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(fmt::format("{}: a directory: expected a file", path));
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw InputError(fmt::format("{}: cannot open: {}", path, std::strerror(errno)));
   const auto size = static_cast<std::streamoff>(in.tellg());
