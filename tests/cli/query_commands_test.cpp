@@ -172,6 +172,10 @@ TEST_F(QueryCommands, AFailedIngestOrMergeLeavesNoNewDatabase) {
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("no such database " + Db("nonexistent.db")), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(Db("m.db")));
+  r = Run("merge --into " + Db("m.db"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("give the databases to merge after --into DB"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(Db("m.db")));
   // A missing second source: nothing merged from the first either, no target.
   r = Run("merge --into " + Db("m.db") + " " + Db("c.db") + " " + Db("nonexistent.db"));
   EXPECT_EQ(r.status, 1);
