@@ -843,7 +843,7 @@ BatchSummary ProcessInbox(store::Database& db, const BatchOptions& options, Inbo
       try {
         store::WriteTransaction tx(db);
         // The run is stored while the worker still analyses it.
-        auto stored = c.known ? IngestOutcome{db.FindRunByHash(c.sha256).value_or(0), true, std::nullopt}
+        auto stored = c.known ? IngestOutcome{db.FindRunByHash(c.sha256).value_or(0), true, std::nullopt, {}}
                               : StorePreparedRun(db, *c.run);
         trace::Mark("run stored");
         out.run_id = stored.run_id;
