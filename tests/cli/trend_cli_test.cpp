@@ -4,16 +4,14 @@
 // ingested, analysed and trended by the trackwave binary.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "../app/test_support.hpp"
+#include "run_cli.hpp"
 #include "trackwave/app/trend.hpp"
 
 namespace {
@@ -21,29 +19,13 @@ namespace {
 namespace fs = std::filesystem;
 constexpr double kPi = 3.14159265358979323846;
 
-struct Result {
-  int status;
-  std::string out;
-  std::string err;
-};
+using Result = trackwave::testing::CliResult;
 
 class TrendCli : public ::testing::Test {
  protected:
   void SetUp() override { dir_ = trackwave::testing::FreshTestDir("trackwave_trend"); }
   void TearDown() override { fs::remove_all(dir_); }
-  Result Run(const std::string& args) {
-    const auto out = dir_ / "stdout", err = dir_ / "stderr";
-    const std::string cmd = std::string("cd ") + TRACKWAVE_SOURCE_DIR + " && " + TRACKWAVE_EXE + " " + args + " >" +
-                            out.string() + " 2>" + err.string() + " </dev/null";
-    const int raw = std::system(cmd.c_str());
-    auto slurp = [](const fs::path& p) {
-      std::ifstream f(p);
-      std::stringstream ss;
-      ss << f.rdbuf();
-      return ss.str();
-    };
-    return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
-  }
+  Result Run(const std::string& args) { return trackwave::testing::RunTrackwave(args, dir_); }
   std::string Db() const { return (dir_ / "t.db").string(); }
 
   /// A 4 km run at 0.25 m: a 110 m long-wave defect of `amp_mm` on both rails' level at
