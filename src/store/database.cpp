@@ -225,8 +225,10 @@ Database::Database(const std::string& path, OpenMode mode) : path_(path) {
       throw StorageError(fmt::format("{}: the database is read-only (file permissions or a read-only file system); "
                                      "this command writes to it", path));
     // Before the first change (journal mode, schema): another program's database stays as it
-    // was; an empty file is a new database only for the commands that create one.
-    detail::RefuseForeignDatabase(*db_, path, mode == OpenMode::kReadWrite);
+    // was; an empty file is a new database only for the commands that create one. A file this
+    // connection has just created holds nothing to check, and reading its schema before the
+    // page size is set cost a batch some 3 MB of peak memory (measured: 52.8 against 56.0 MB).
+    if (exists) detail::RefuseForeignDatabase(*db_, path, mode == OpenMode::kReadWrite);
     db_->exec("PRAGMA foreign_keys = ON");
     // 64 KiB pages for a new database: sample blobs of megabytes are written in a sixteenth of
     // the page writes of the 4 KiB default (no effect on an existing database).
