@@ -637,6 +637,275 @@ RawTable ParseTable(const std::string& text, const ReaderProfile& profile, const
   return TableParser(profile, origin).Parse(view);
 }
 
+namespace {
+
+// Left and right are the vehicle's: mirror to the track frame (docs/units_and_frames.md).
+void MirrorVehicleFrame(RawTable& t, TrackRecord& rec) {
+  const auto n = static_cast<long long>(t.chainage_m.size());
+  std::map<Channel, std::vector<double>> mirrored;
+  bool any_lateral = false;  // a sign is reversed only where there is a lateral channel
+  for (auto& [c, v] : t.values) {
+    if (Info(c).lateral) {
+      any_lateral = true;
+      for (double& x : v) x = -x;
+    }
+    mirrored[OtherSide(c)] = std::move(v);
+  }
+  t.values = std::move(mirrored);
+  rec.repairs.push_back({"mirrored", n,
+                         any_lateral ? "vehicle-frame left/right swapped and lateral signs reversed to the track frame"
+                                     : "vehicle-frame left/right swapped to the track frame (no lateral channel)"});
+}
+
+// Direction: the sign of most steps. Keeps the true chainage, stores in increasing order (and in
+// the track frame); returns whether the rows were reversed.
+bool OrientToIncreasingChainage(RawTable& t, const RepairOptions& options, TrackRecord& rec) {
+  const std::size_t n = t.chainage_m.size();
+  long long up = 0, down = 0;
+  for (std::size_t i = 1; i < n; ++i) {
+    if (t.chainage_m[i] > t.chainage_m[i - 1]) ++up;
+    else if (t.chainage_m[i] < t.chainage_m[i - 1]) ++down;
+  }
+  if (down <= up) return false;
+  rec.travel_direction = TravelDirection::kDecreasing;
+  std::reverse(t.chainage_m.begin(), t.chainage_m.end());
+  for (auto& [c, v] : t.values) std::reverse(v.begin(), v.end());
+  rec.repairs.push_back({"direction", static_cast<long long>(n),
+                         "chainage decreases: run against the kilometre direction; samples stored in "
+                         "increasing chainage"});
+  if (options.vehicle_frame) MirrorVehicleFrame(t, rec);
+  return true;
+}
+
+// The rows kept after the chainage checks. `keep` lists them; it stays empty while every row is
+// kept (the common case, which then needs no index table).
+struct KeptRows {
+  std::vector<std::size_t> keep;
+  std::size_t kept = 0;
+  bool listing = false;  // a row was dropped: `keep` lists the rows kept
+  std::size_t Row(std::size_t q) const { return listing ? keep[q] : q; }
+  void Drop(std::size_t rows_in_table) {
+    if (listing) return;
+    listing = true;  // the first row dropped: from now on, list the rows kept
+    keep.reserve(rows_in_table);
+    for (std::size_t r = 0; r < kept; ++r) keep.push_back(r);
+  }
+  void Keep(std::size_t i) {
+    if (listing) keep.push_back(i);
+    ++kept;
+  }
+};
+
+// The chainage column's steps as the repairs judge them.
+class ChainageSteps {
+ public:
+  ChainageSteps(const std::vector<double>& c, const RepairOptions& options) : c_(c), max_gap_m_(options.max_gap_m) {}
+  // A step a recording car makes between two rows: forward, at most a gap.
+  bool Ordinary(std::size_t a, std::size_t b) const { return c_[b] - c_[a] > kEps && c_[b] - c_[a] <= max_gap_m_; }
+  // A row whose chainage is out of line with both neighbours, which are in line with each other
+  // (a mistyped 110000.00 for 104000.00): its position is unknown, so it is dropped. Without
+  // this, every row after a forward typo steps back from it and half a run would be dropped.
+  bool Outlier(std::size_t i) const {
+    const std::size_t n = c_.size();
+    if (n < 3) return false;
+    if (i == 0) return c_[1] < c_[0] - max_gap_m_ && Ordinary(1, 2);
+    if (i == n - 1) return c_[i] < c_[i - 1] - max_gap_m_ && Ordinary(i - 2, i - 1);
+    return !Ordinary(i - 1, i) && !Ordinary(i, i + 1) && Ordinary(i - 1, i + 1) && std::abs(c_[i] - c_[i - 1]) > max_gap_m_;
+  }
+  static constexpr double kEps = 1e-6;  ///< [m]: steps this small repeat the chainage
+
+ private:
+  const std::vector<double>& c_;
+  double max_gap_m_;
+};
+
+// Drops repeated chainage and backward steps (odometer slips), keeping the first sample, and
+// chainage outliers; refuses a long step back. `line_of(i)`: the file line of sample i.
+template <typename LineOf>
+KeptRows DropBadChainage(const RawTable& t, const RepairOptions& options, const LineOf& line_of, TrackRecord& rec) {
+  const auto& c = t.chainage_m;
+  const std::size_t n = c.size();
+  const ChainageSteps steps(c, options);
+  KeptRows rows;
+  long long repeated = 0, backward = 0, outliers = 0;
+  long long first_repeat_line = 0, first_back_line = 0;
+  std::string first_outlier;
+  for (std::size_t i = 0; i < n; ++i) {
+    bool drop = false;
+    if (steps.Outlier(i)) {
+      if (outliers++ == 0)
+        first_outlier = fmt::format("line {}: {:.2f} m between {:.2f} and {:.2f} m", line_of(i), c[i],
+                                    c[i == 0 ? 1 : i - 1], c[i == n - 1 ? i - 1 : i + 1]);
+      drop = true;
+    } else if (rows.kept > 0) {
+      const std::size_t prev = rows.listing ? rows.keep.back() : rows.kept - 1;
+      const double step = c[i] - c[prev];
+      // A long step back is no odometer slip but two runs in one file or a chainage reset:
+      // dropping what follows would silently lose a stretch of track.
+      if (step < -options.max_step_back_m)
+        throw InputError(fmt::format("{}: line {}: chainage {:.2f} m steps {:.2f} m back from {:.2f} m (line {}), more "
+                                     "than max_step_back_m = {:g} m: two runs in one file, or a chainage reset? split "
+                                     "the file there, or raise the profile's [repair] max_step_back_m",
+                                     t.origin, line_of(i), c[i], -step, c[prev], line_of(prev),
+                                     options.max_step_back_m));
+      if (std::abs(step) <= ChainageSteps::kEps) {
+        if (repeated++ == 0) first_repeat_line = line_of(i);
+        drop = true;
+      } else if (step < 0) {
+        if (backward++ == 0) first_back_line = line_of(i);
+        drop = true;
+      }
+    }
+    if (drop) rows.Drop(n);
+    else rows.Keep(i);
+  }
+  if (repeated)
+    rec.repairs.push_back({"repeated_chainage", repeated,
+                           fmt::format("rows with a repeated chainage dropped (first at line {})", first_repeat_line)});
+  if (outliers)
+    rec.repairs.push_back({"chainage_outlier", outliers,
+                           fmt::format("rows whose chainage is out of line with both neighbours dropped (first at {})",
+                                       first_outlier)});
+  if (backward)
+    rec.repairs.push_back({"chainage_step_back", backward,
+                           fmt::format("rows stepping against the run direction dropped (first at line {})",
+                                       first_back_line)});
+  return rows;
+}
+
+// Spikes, non-numeric and missing values masked, as repairs.
+void MaskValues(RawTable& t, const KeptRows& rows, bool reversed, TrackRecord& rec) {
+  for (auto& r : MaskSpikes(t, rows.keep, rows.kept, reversed)) rec.repairs.push_back(std::move(r));
+  for (const auto& [c, k] : t.non_numeric)
+    if (k) rec.repairs.push_back({"masked_non_numeric", k, fmt::format("{}: non-numeric values masked", Info(c).name)});
+  for (const auto& [c, k] : t.missing)
+    if (k) rec.repairs.push_back({"masked_missing", k, fmt::format("{}: missing values masked", Info(c).name)});
+}
+
+// Splits the kept rows at gaps and puts each piece on the uniform grid (SegmentBuilder::Add).
+class SegmentBuilder {
+ public:
+  SegmentBuilder(RawTable& t, const KeptRows& rows, const RepairOptions& options, TrackRecord& rec)
+      : t_(t), rows_(rows), options_(options), rec_(rec) {}
+  void Run();
+
+ private:
+  double Chainage(std::size_t q) const { return t_.chainage_m[rows_.Row(q)]; }
+  void Add(std::size_t q0, std::size_t k);
+  double MedianStep(std::size_t q0, std::size_t k) const;
+  void CopyChannels(std::size_t q0, std::size_t k, Segment& seg);
+  bool ResampleChannels(std::size_t q0, std::size_t k, Segment& seg);
+
+  RawTable& t_;
+  const KeptRows& rows_;
+  const RepairOptions& options_;
+  TrackRecord& rec_;
+  long long resampled_rows_ = 0;
+  double min_step_ = std::numeric_limits<double>::infinity(), max_step_ = 0;
+};
+
+void SegmentBuilder::Run() {
+  const std::size_t kept = rows_.kept;
+  std::size_t start = 0;
+  for (std::size_t k = 1; k <= kept; ++k) {
+    if (k < kept) {
+      const double step = Chainage(k) - Chainage(k - 1);
+      if (step <= options_.max_gap_m) continue;
+      rec_.repairs.push_back({"gap_split", 1,
+                              fmt::format("gap of {:.2f} m from {:.2f} m to {:.2f} m (limit {} m): record split, "
+                                          "not interpolated", step, Chainage(k - 1), Chainage(k), options_.max_gap_m)});
+    }
+    const std::size_t q0 = start;
+    start = k;
+    Add(q0, k);
+  }
+  const double dx = options_.spacing_m;
+  if (resampled_rows_)
+    rec_.repairs.push_back(
+        {"resampled", resampled_rows_,
+         max_step_ - min_step_ <= 1e-3 * max_step_
+             ? fmt::format("spacing {:.4g} m resampled to {} m (cubic spline)", max_step_, dx)
+             : fmt::format("uneven spacing ({:.4g} to {:.4g} m) resampled to {} m (cubic spline)", min_step_, max_step_, dx)});
+}
+
+// The piece [q0, k) of kept rows as a segment: as it is when its spacing is the grid's, else
+// resampled.
+void SegmentBuilder::Add(std::size_t q0, std::size_t k) {
+  const std::size_t count = k - q0;
+  const double dx = options_.spacing_m;
+  if (count < 2) {
+    rec_.repairs.push_back({"short_segment_dropped", static_cast<long long>(count),
+                            fmt::format("isolated sample at {:.2f} m between gaps dropped", Chainage(q0))});
+    return;
+  }
+  bool uniform = true;
+  for (std::size_t q = q0 + 1; q < k; ++q) {
+    const double step = Chainage(q) - Chainage(q - 1);
+    min_step_ = std::min(min_step_, step);
+    max_step_ = std::max(max_step_, step);
+    if (std::abs(step - dx) > 1e-3 * dx) uniform = false;
+  }
+  rec_.source_spacing_m = std::max(rec_.source_spacing_m, uniform ? dx : MedianStep(q0, k));
+  Segment seg;
+  seg.spacing_m = dx;
+  if (uniform) {
+    CopyChannels(q0, k, seg);
+  } else if (!ResampleChannels(q0, k, seg)) {
+    return;
+  }
+  rec_.segments.push_back(std::move(seg));
+}
+
+// The median step (robust to an odometer's jitter and to the odd long step).
+double SegmentBuilder::MedianStep(std::size_t q0, std::size_t k) const {
+  std::vector<double> steps;
+  steps.reserve(k - q0 - 1);
+  for (std::size_t q = q0 + 1; q < k; ++q) steps.push_back(Chainage(q) - Chainage(q - 1));
+  auto mid = steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2);
+  std::nth_element(steps.begin(), mid, steps.end());
+  return *mid;
+}
+
+void SegmentBuilder::CopyChannels(std::size_t q0, std::size_t k, Segment& seg) {
+  const std::size_t count = k - q0;
+  seg.start_chainage_m = Chainage(q0);
+  const bool contiguous = rows_.Row(k - 1) - rows_.Row(q0) == count - 1;
+  for (auto& [c, v] : t_.values) {
+    auto& out = seg.channels[c];
+    if (contiguous && count == v.size()) {
+      out = std::move(v);  // the common case, one clean segment: no copy
+    } else if (contiguous) {
+      out.assign(v.begin() + static_cast<std::ptrdiff_t>(rows_.Row(q0)),
+                 v.begin() + static_cast<std::ptrdiff_t>(rows_.Row(q0) + count));
+    } else {
+      out.reserve(count);
+      for (std::size_t q = q0; q < k; ++q) out.push_back(v[rows_.Row(q)]);
+    }
+  }
+}
+
+// false: the piece holds no two grid points.
+bool SegmentBuilder::ResampleChannels(std::size_t q0, std::size_t k, Segment& seg) {
+  const std::size_t count = k - q0;
+  const double dx = options_.spacing_m;
+  double x0 = std::ceil(Chainage(q0) / dx - 1e-9) * dx;
+  double x1 = std::floor(Chainage(k - 1) / dx + 1e-9) * dx;
+  if (x1 < x0 + dx) return false;
+  auto m = static_cast<std::size_t>(std::llround((x1 - x0) / dx)) + 1;
+  seg.start_chainage_m = x0;
+  std::vector<double> x(count);
+  for (std::size_t q = q0; q < k; ++q) x[q - q0] = Chainage(q);
+  for (auto& [c, v] : t_.values) {
+    std::vector<double> y(count);
+    for (std::size_t q = q0; q < k; ++q) y[q - q0] = v[rows_.Row(q)];
+    seg.channels[c] = ResampleCubic(x, y, x0, dx, m);
+  }
+  resampled_rows_ += static_cast<long long>(count);
+  return true;
+}
+
+}  // namespace
+
 TrackRecord BuildRecord(RawTable t, const RepairOptions& options) {
   if (std::string why = options.Validate(); !why.empty())
     throw ConfigError(fmt::format("repair options: {}", why));
@@ -650,199 +919,12 @@ TrackRecord BuildRecord(RawTable t, const RepairOptions& options) {
     throw InputError(fmt::format("{}: chainage: rows {:.6g} m apart (median step), more than max_gap_m = {:g} m: every "
                                  "step would split the record; give the profile's [repair] max_gap_m above the "
                                  "spacing (and spacing_m)", t.origin, plausible.median_step_m, options.max_gap_m));
-
-  // Direction: the sign of most steps. Keep the true chainage, store in increasing order.
-  long long up = 0, down = 0;
-  for (std::size_t i = 1; i < n; ++i) {
-    if (t.chainage_m[i] > t.chainage_m[i - 1]) ++up;
-    else if (t.chainage_m[i] < t.chainage_m[i - 1]) ++down;
-  }
-  if (down > up) {
-    rec.travel_direction = TravelDirection::kDecreasing;
-    std::reverse(t.chainage_m.begin(), t.chainage_m.end());
-    for (auto& [c, v] : t.values) std::reverse(v.begin(), v.end());
-    rec.repairs.push_back({"direction", static_cast<long long>(n),
-                           "chainage decreases: run against the kilometre direction; samples stored in "
-                           "increasing chainage"});
-    if (options.vehicle_frame) {
-      // Left and right are the vehicle's: mirror to the track frame (docs/units_and_frames.md).
-      std::map<Channel, std::vector<double>> mirrored;
-      bool any_lateral = false;  // a sign is reversed only where there is a lateral channel
-      for (auto& [c, v] : t.values) {
-        if (Info(c).lateral) {
-          any_lateral = true;
-          for (double& x : v) x = -x;
-        }
-        mirrored[OtherSide(c)] = std::move(v);
-      }
-      t.values = std::move(mirrored);
-      rec.repairs.push_back({"mirrored", static_cast<long long>(n),
-                             any_lateral ? "vehicle-frame left/right swapped and lateral signs reversed to the track frame"
-                                         : "vehicle-frame left/right swapped to the track frame (no lateral channel)"});
-    }
-  }
-
+  const bool reversed = OrientToIncreasingChainage(t, options, rec);
   // File line of sample i in the (possibly reversed) order.
-  const bool reversed = rec.travel_direction == TravelDirection::kDecreasing;
   auto line_of = [&](std::size_t i) { return t.LineOf(reversed ? n - 1 - i : i); };
-
-  // Drop repeated chainage and backward steps (odometer slips), keeping the first sample.
-  // `keep` lists the rows kept; it stays empty while every row is kept (the common case, which
-  // then needs no index table).
-  std::vector<std::size_t> keep;
-  std::size_t kept = 0;
-  long long repeated = 0, backward = 0, outliers = 0;
-  long long first_repeat_line = 0, first_back_line = 0;
-  std::string first_outlier;
-  const double eps = 1e-6;
-  const auto& c = t.chainage_m;
-  // A step a recording car makes between two rows: forward, at most a gap.
-  auto ordinary = [&](std::size_t a, std::size_t b) { return c[b] - c[a] > eps && c[b] - c[a] <= options.max_gap_m; };
-  // A row whose chainage is out of line with both neighbours, which are in line with each other
-  // (a mistyped 110000.00 for 104000.00): its position is unknown, so it is dropped. Without
-  // this, every row after a forward typo steps back from it and half a run would be dropped.
-  auto outlier = [&](std::size_t i) {
-    if (n < 3) return false;
-    if (i == 0) return c[1] < c[0] - options.max_gap_m && ordinary(1, 2);
-    if (i == n - 1) return c[i] < c[i - 1] - options.max_gap_m && ordinary(i - 2, i - 1);
-    return !ordinary(i - 1, i) && !ordinary(i, i + 1) && ordinary(i - 1, i + 1) &&
-           std::abs(c[i] - c[i - 1]) > options.max_gap_m;
-  };
-  bool listing = false;  // a row was dropped: `keep` lists the rows kept
-  for (std::size_t i = 0; i < n; ++i) {
-    bool drop = false;
-    if (outlier(i)) {
-      if (outliers++ == 0)
-        first_outlier = fmt::format("line {}: {:.2f} m between {:.2f} and {:.2f} m", line_of(i), c[i],
-                                    c[i == 0 ? 1 : i - 1], c[i == n - 1 ? i - 1 : i + 1]);
-      drop = true;
-    } else if (kept > 0) {
-      const std::size_t prev = listing ? keep.back() : kept - 1;
-      const double step = c[i] - c[prev];
-      // A long step back is no odometer slip but two runs in one file or a chainage reset:
-      // dropping what follows would silently lose a stretch of track.
-      if (step < -options.max_step_back_m)
-        throw InputError(fmt::format("{}: line {}: chainage {:.2f} m steps {:.2f} m back from {:.2f} m (line {}), more "
-                                     "than max_step_back_m = {:g} m: two runs in one file, or a chainage reset? split "
-                                     "the file there, or raise the profile's [repair] max_step_back_m",
-                                     t.origin, line_of(i), c[i], -step, c[prev], line_of(prev),
-                                     options.max_step_back_m));
-      if (std::abs(step) <= eps) {
-        if (repeated++ == 0) first_repeat_line = line_of(i);
-        drop = true;
-      } else if (step < 0) {
-        if (backward++ == 0) first_back_line = line_of(i);
-        drop = true;
-      }
-    }
-    if (drop) {
-      if (!listing) {  // the first row dropped: from now on, list the rows kept
-        listing = true;
-        keep.reserve(n);
-        for (std::size_t r = 0; r < kept; ++r) keep.push_back(r);
-      }
-      continue;
-    }
-    if (listing) keep.push_back(i);
-    ++kept;
-  }
-  auto row = [&](std::size_t q) { return listing ? keep[q] : q; };
-  auto chainage = [&](std::size_t q) { return t.chainage_m[row(q)]; };
-  if (repeated)
-    rec.repairs.push_back({"repeated_chainage", repeated,
-                           fmt::format("rows with a repeated chainage dropped (first at line {})", first_repeat_line)});
-  if (outliers)
-    rec.repairs.push_back({"chainage_outlier", outliers,
-                           fmt::format("rows whose chainage is out of line with both neighbours dropped (first at {})",
-                                       first_outlier)});
-  if (backward)
-    rec.repairs.push_back({"chainage_step_back", backward,
-                           fmt::format("rows stepping against the run direction dropped (first at line {})",
-                                       first_back_line)});
-
-  for (auto& r : MaskSpikes(t, keep, kept, reversed)) rec.repairs.push_back(std::move(r));
-  for (const auto& [c, k] : t.non_numeric)
-    if (k) rec.repairs.push_back({"masked_non_numeric", k, fmt::format("{}: non-numeric values masked", Info(c).name)});
-  for (const auto& [c, k] : t.missing)
-    if (k) rec.repairs.push_back({"masked_missing", k, fmt::format("{}: missing values masked", Info(c).name)});
-
-  // Split at gaps; resample each piece [start, k) of kept rows to the uniform grid.
-  const double dx = options.spacing_m;
-  std::size_t start = 0;
-  long long resampled_rows = 0;
-  double min_step = std::numeric_limits<double>::infinity(), max_step = 0;
-  for (std::size_t k = 1; k <= kept; ++k) {
-    if (k < kept) {
-      const double step = chainage(k) - chainage(k - 1);
-      if (step <= options.max_gap_m) continue;
-      rec.repairs.push_back({"gap_split", 1,
-                             fmt::format("gap of {:.2f} m from {:.2f} m to {:.2f} m (limit {} m): record split, "
-                                         "not interpolated", step, chainage(k - 1), chainage(k), options.max_gap_m)});
-    }
-    const std::size_t q0 = start, count = k - start;
-    start = k;
-    if (count < 2) {
-      rec.repairs.push_back({"short_segment_dropped", static_cast<long long>(count),
-                             fmt::format("isolated sample at {:.2f} m between gaps dropped", chainage(q0))});
-      continue;
-    }
-    bool uniform = true;
-    for (std::size_t q = q0 + 1; q < k; ++q) {
-      const double step = chainage(q) - chainage(q - 1);
-      min_step = std::min(min_step, step);
-      max_step = std::max(max_step, step);
-      if (std::abs(step - dx) > 1e-3 * dx) uniform = false;
-    }
-    if (uniform) {
-      rec.source_spacing_m = std::max(rec.source_spacing_m, dx);
-    } else {
-      // The median step (robust to an odometer's jitter and to the odd long step).
-      std::vector<double> steps;
-      steps.reserve(count - 1);
-      for (std::size_t q = q0 + 1; q < k; ++q) steps.push_back(chainage(q) - chainage(q - 1));
-      auto mid = steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2);
-      std::nth_element(steps.begin(), mid, steps.end());
-      rec.source_spacing_m = std::max(rec.source_spacing_m, *mid);
-    }
-    Segment seg;
-    seg.spacing_m = dx;
-    if (uniform) {
-      seg.start_chainage_m = chainage(q0);
-      const bool contiguous = row(k - 1) - row(q0) == count - 1;
-      for (auto& [c, v] : t.values) {
-        auto& out = seg.channels[c];
-        if (contiguous && count == v.size()) {
-          out = std::move(v);  // the common case, one clean segment: no copy
-        } else if (contiguous) {
-          out.assign(v.begin() + static_cast<std::ptrdiff_t>(row(q0)), v.begin() + static_cast<std::ptrdiff_t>(row(q0) + count));
-        } else {
-          out.reserve(count);
-          for (std::size_t q = q0; q < k; ++q) out.push_back(v[row(q)]);
-        }
-      }
-    } else {
-      double x0 = std::ceil(chainage(q0) / dx - 1e-9) * dx;
-      double x1 = std::floor(chainage(k - 1) / dx + 1e-9) * dx;
-      if (x1 < x0 + dx) continue;
-      auto m = static_cast<std::size_t>(std::llround((x1 - x0) / dx)) + 1;
-      seg.start_chainage_m = x0;
-      std::vector<double> x(count);
-      for (std::size_t q = q0; q < k; ++q) x[q - q0] = chainage(q);
-      for (auto& [c, v] : t.values) {
-        std::vector<double> y(count);
-        for (std::size_t q = q0; q < k; ++q) y[q - q0] = v[row(q)];
-        seg.channels[c] = ResampleCubic(x, y, x0, dx, m);
-      }
-      resampled_rows += static_cast<long long>(count);
-    }
-    rec.segments.push_back(std::move(seg));
-  }
-  if (resampled_rows)
-    rec.repairs.push_back(
-        {"resampled", resampled_rows,
-         max_step - min_step <= 1e-3 * max_step
-             ? fmt::format("spacing {:.4g} m resampled to {} m (cubic spline)", max_step, dx)
-             : fmt::format("uneven spacing ({:.4g} to {:.4g} m) resampled to {} m (cubic spline)", min_step, max_step, dx)});
+  const KeptRows rows = DropBadChainage(t, options, line_of, rec);
+  MaskValues(t, rows, reversed, rec);
+  SegmentBuilder(t, rows, options, rec).Run();
   if (rec.segments.empty())
     throw InputError(fmt::format("{}: no segment of two or more samples after validation", t.origin));
   for (auto& w : plausible.warnings) rec.repairs.push_back(std::move(w));
