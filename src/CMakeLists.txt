@@ -9,7 +9,7 @@ trackwave_embed(GLOB "${PROJECT_SOURCE_DIR}/src/io/profiles/*.toml" NAME_WE
   OUTPUT ${PROJECT_BINARY_DIR}/generated/builtin_profiles.cpp HEADER trackwave/io/builtin_profiles.hpp
   TYPE BuiltinProfile FUNCTION BuiltinProfiles NAMESPACE trackwave::io DELIM trackwave_toml)
 trackwave_module(io
-  SOURCES io/profile.cpp io/reader.cpp io/plausibility.cpp ${PROJECT_BINARY_DIR}/generated/builtin_profiles.cpp
+  SOURCES io/file_bytes.cpp io/profile.cpp io/reader.cpp io/plausibility.cpp ${PROJECT_BINARY_DIR}/generated/builtin_profiles.cpp
   DEPS trackwave::core tomlplusplus::tomlplusplus fmt::fmt OpenSSL::Crypto)
 
 trackwave_module(dsp
@@ -17,7 +17,7 @@ trackwave_module(dsp
   DEPS trackwave::core PkgConfig::FFTW3 fmt::fmt)
 
 trackwave_module(vtsdm
-  SOURCES vtsdm/vehicle.cpp vtsdm/vehicle_model.cpp vtsdm/contact.cpp vtsdm/newmark.cpp vtsdm/rigid_system.cpp vtsdm/recorder.cpp
+  SOURCES vtsdm/vehicle.cpp vtsdm/vehicle_model.cpp vtsdm/assembled_vehicle.cpp vtsdm/contact.cpp vtsdm/newmark.cpp vtsdm/rigid_system.cpp vtsdm/recorder.cpp
           vtsdm/simulation.cpp vtsdm/vehicle_stepper.cpp vtsdm/flexible_stepper.cpp vtsdm/modal.cpp vtsdm/frequency_response.cpp vtsdm/excitation.cpp
           vtsdm/linearised_response.cpp vtsdm/track_input.cpp
           vtsdm/thresholds.cpp vtsdm/track.cpp vtsdm/run_status.cpp

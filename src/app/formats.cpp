@@ -11,6 +11,7 @@
 
 #include "trackwave/core/error.hpp"
 #include "trackwave/io/builtin_profiles.hpp"
+#include "trackwave/io/file_bytes.hpp"
 #include "trackwave/io/reader.hpp"
 
 namespace trackwave::app {

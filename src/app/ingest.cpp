@@ -8,11 +8,13 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "trackwave/core/date.hpp"
 #include "trackwave/core/error.hpp"
 #include "trackwave/io/plausibility.hpp"
+#include "trackwave/io/file_bytes.hpp"
 #include "trackwave/io/reader.hpp"
 #include "trackwave/scoring/analysis.hpp"
 
@@ -144,13 +146,13 @@ std::string ProfileConfigJson(const io::ReaderProfile& p) {
   return j.dump();
 }
 
-PreparedRun PrepareRun(const std::string& path, const io::ReaderProfile& profile, const MetadataOverrides& overrides,
-                       std::string sha256, unsigned parse_threads, const scoring::SpeedSource& line_speed,
-                       const std::string& reference_spectrum) {
-  // The parse hashes the bytes as it reads them: the file is read once.
+namespace {
+
+// The run of a parsed file (PrepareRun's steps after the parse).
+PreparedRun PrepareParsedRun(const std::string& path, const io::ReaderProfile& profile,
+                             const MetadataOverrides& overrides, io::RawTable table, const std::string& sha256,
+                             const scoring::SpeedSource& line_speed, const std::string& reference_spectrum) {
   PreparedRun out;
-  io::RawTable table = io::ParseFile(path, profile, parse_threads, sha256.empty() ? &sha256 : nullptr);
-  trace::Mark("file parsed");
   out.record = io::BuildRecord(std::move(table), profile.repair);
   TrackRecord& rec = out.record;
   for (const auto& [key, value] : overrides)
@@ -206,6 +208,17 @@ PreparedRun PrepareRun(const std::string& path, const io::ReaderProfile& profile
   return out;
 }
 
+}  // namespace
+
+PreparedRun PrepareRun(const std::string& path, const io::ReaderProfile& profile, const MetadataOverrides& overrides,
+                       std::string sha256, unsigned parse_threads, const scoring::SpeedSource& line_speed,
+                       const std::string& reference_spectrum) {
+  // The parse hashes the bytes as it reads them: the file is read once.
+  io::RawTable table = io::ParseFile(path, profile, parse_threads, sha256.empty() ? &sha256 : nullptr);
+  trace::Mark("file parsed");
+  return PrepareParsedRun(path, profile, overrides, std::move(table), sha256, line_speed, reference_spectrum);
+}
+
 IngestOutcome StorePreparedRun(store::Database& db, const PreparedRun& run) {
   IngestOutcome out;
   if (auto existing = db.FindRunByHash(run.provenance.source_sha256)) {
@@ -224,36 +237,59 @@ IngestOutcome StoreRun(store::Database& db, PreparedRun run) {
   return out;
 }
 
+namespace {
+
+// A file whose content is stored as run `existing`: nothing is added; --date dates an undated run.
+IngestOutcome IngestDuplicate(store::Database& db, const std::string& path, long long existing,
+                              const MetadataOverrides& overrides) {
+  IngestOutcome out;
+  out.run_id = existing;
+  out.duplicate = true;
+  // The unit of a stored run's speed channel is read at ingest: a stored run keeps its samples.
+  if (overrides.count("speed_unit"))
+    throw InputError(fmt::format("{}: already ingested as run {}; --speed-unit applies to a file as it is read, not "
+                                 "to a stored run: ingest the file into a database without it, or analyse the run "
+                                 "with --line-speeds or --line-speed-kmh (its sections then take the line speed)",
+                                 path, existing));
+  // --date for a file stored without one dates its run (what trend asks for); a run that has
+  // a date keeps it: its trends and alignment were made on it.
+  if (auto d = overrides.find("date"); d != overrides.end()) {
+    const auto run = db.GetRun(existing);
+    if (run && run->recorded_date.empty()) {
+      db.SetRunDate(existing, d->second);
+      out.dated = d->second;
+    } else if (run && run->recorded_date != d->second) {
+      throw InputError(fmt::format("{}: already ingested as run {} recorded {}; --date {} is not applied (a run's "
+                                   "date, once known, is kept: its trends and alignment were made on it)",
+                                   path, existing, run->recorded_date, d->second));
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 IngestOutcome IngestFile(store::Database& db, const std::string& path, const io::ReaderProfile& profile,
                          const MetadataOverrides& overrides, const scoring::SpeedSource& line_speed,
                          const std::string& reference_spectrum) {
-  const std::string sha = io::Sha256File(path);
-  if (auto existing = db.FindRunByHash(sha)) {
-    IngestOutcome out;
-    out.run_id = *existing;
-    out.duplicate = true;
-    // The unit of a stored run's speed channel is read at ingest: a stored run keeps its samples.
-    if (overrides.count("speed_unit"))
-      throw InputError(fmt::format("{}: already ingested as run {}; --speed-unit applies to a file as it is read, not "
-                                   "to a stored run: ingest the file into a database without it, or analyse the run "
-                                   "with --line-speeds or --line-speed-kmh (its sections then take the line speed)",
-                                   path, *existing));
-    // --date for a file stored without one dates its run (what trend asks for); a run that has
-    // a date keeps it: its trends and alignment were made on it.
-    if (auto d = overrides.find("date"); d != overrides.end()) {
-      const auto run = db.GetRun(*existing);
-      if (run && run->recorded_date.empty()) {
-        db.SetRunDate(*existing, d->second);
-        out.dated = d->second;
-      } else if (run && run->recorded_date != d->second) {
-        throw InputError(fmt::format("{}: already ingested as run {} recorded {}; --date {} is not applied (a run's "
-                                     "date, once known, is kept: its trends and alignment were made on it)",
-                                     path, *existing, run->recorded_date, d->second));
-      }
+  // Parsed and hashed in one pass: a new file is read once.
+  std::string sha;
+  std::optional<io::RawTable> table;
+  try {
+    table = io::ParseFile(path, profile, 0, &sha);
+  } catch (const std::runtime_error&) {  // InputError, ConfigError
+    // A stored file is known by its bytes, also when this profile cannot read them.
+    std::optional<long long> existing;
+    try {
+      existing = db.FindRunByHash(io::Sha256File(path));
+    } catch (const InputError&) {
     }
-    return out;
+    if (existing) return IngestDuplicate(db, path, *existing, overrides);
+    throw;
   }
-  return StoreRun(db, PrepareRun(path, profile, overrides, sha, 0, line_speed, reference_spectrum));
+  trace::Mark("file parsed");
+  if (auto existing = db.FindRunByHash(sha)) return IngestDuplicate(db, path, *existing, overrides);
+  return StoreRun(db, PrepareParsedRun(path, profile, overrides, std::move(*table), sha, line_speed, reference_spectrum));
 }
 
 }  // namespace trackwave::app

@@ -11,7 +11,7 @@
 #include "trackwave/core/error.hpp"
 #include "trackwave/core/units.hpp"
 #include "trackwave/core/version.hpp"
-#include "trackwave/io/reader.hpp"
+#include "trackwave/io/file_bytes.hpp"
 #include "trackwave/vtsdm/thresholds.hpp"
 
 namespace trackwave::app {

@@ -10,7 +10,7 @@
 
 #include "trackwave/core/error.hpp"
 #include "trackwave/core/units.hpp"
-#include "trackwave/io/reader.hpp"
+#include "trackwave/io/file_bytes.hpp"
 
 namespace trackwave::app {
 

@@ -21,6 +21,8 @@
 #include "trackwave/response/simulate.hpp"
 #include "trackwave/scoring/analysis.hpp"
 #include "trackwave/store/database.hpp"
+#include "trackwave/vtsdm/frequency_response.hpp"
+#include "trackwave/vtsdm/modal.hpp"
 #include "trackwave/vtsdm/thresholds.hpp"
 
 namespace trackwave::cli {
@@ -39,7 +41,7 @@ int RunModal(const std::vector<std::string>& args, Context& ctx) {
   auto vm = ParseArgs(spec, args, opts, nullptr, ctx);
   const auto format = CheckFormat(vm["format"].as<std::string>(), {"table", "json"});
   const auto vehicle = LoadVehicle(vm["vehicle"].as<std::string>());
-  const auto modes = vtsdm::ModalAnalysis(vehicle.params);
+  const auto modes = vtsdm::ModalAnalysis(vtsdm::AssembledVehicle(vehicle.params));
   if (format == "json") {
     nlohmann::json arr = nlohmann::json::array();
     for (const auto& m : modes)
@@ -97,14 +99,15 @@ int RunResponse(const std::vector<std::string>& args, Context& ctx) {
   const std::vector<std::complex<double>> receptance =
       so.flexible_track ? vtsdm::RailReceptance(so.track, frequencies)
                         : std::vector<std::complex<double>>(frequencies.size(), std::complex<double>(0, 0));
+  const vtsdm::AssembledVehicle assembled(vehicle.params);  // once for every speed and wavelength
   nlohmann::json arr = nlohmann::json::array();
   if (format == "csv") ctx.out << "speed_kmh,wavelength_m,frequency_hz,acc_ms2_per_mm\n";
   std::size_t n = 0;
   for (double v : speeds)
     for (double l : grid) {
       const double h = (direction == vtsdm::Direction::kLateral
-                            ? vtsdm::LateralAccelerationPerAmplitude(vehicle.params, KmhToMs(v), l, point)
-                            : vtsdm::VerticalAccelerationPerAmplitude(vehicle.params, KmhToMs(v), l, point, receptance[n])) *
+                            ? vtsdm::LateralAccelerationPerAmplitude(assembled, KmhToMs(v), l, point)
+                            : vtsdm::VerticalAccelerationPerAmplitude(assembled, KmhToMs(v), l, point, receptance[n])) *
                        1e-3;
       const double f = frequencies[n++];
       if (format == "csv") ctx.out << fmt::format("{:g},{:g},{:.6g},{:.6g}\n", v, l, f, h);
@@ -532,7 +535,8 @@ int RunSimulate(const std::vector<std::string>& args, Context& ctx) {
     so.on_sample = [](const vtsdm::SimulationSample&) {};
   }
   const vtsdm::SineExcitation excitation{sine.wavelength_m, MmToM(sine.amplitude_mm), sine.waves, 0.0, sine.direction};
-  const vtsdm::SimulationResult r = vtsdm::SimulateSine(vehicle.params, excitation, so);
+  const vtsdm::AssembledVehicle assembled(vehicle.params);  // once for the run and its steady check
+  const vtsdm::SimulationResult r = vtsdm::SimulateSine(assembled, excitation, so);
   const nlohmann::json input{{"type", "sine"}, {"wavelength_m", sine.wavelength_m}, {"amplitude_mm", sine.amplitude_mm},
                              {"waves", sine.waves}, {"direction", vm["direction"].as<std::string>()}};
   if (history_file) history_file->Commit();
@@ -541,8 +545,8 @@ int RunSimulate(const std::vector<std::string>& args, Context& ctx) {
   std::vector<std::string> warnings;
   const double a = MmToM(sine.amplitude_mm);
   const double steady = a * (sine.direction == vtsdm::Direction::kLateral
-                                 ? vtsdm::LateralAccelerationPerAmplitude(vehicle.params, so.speed_ms, sine.wavelength_m)
-                                 : vtsdm::VerticalAccelerationPerAmplitude(vehicle.params, so.speed_ms, sine.wavelength_m));
+                                 ? vtsdm::LateralAccelerationPerAmplitude(assembled, so.speed_ms, sine.wavelength_m)
+                                 : vtsdm::VerticalAccelerationPerAmplitude(assembled, so.speed_ms, sine.wavelength_m));
   const double length = vehicle.params.bogie_spacing_m + vehicle.params.wheelset_spacing_m;
   if ((sine.waves - 3) * sine.wavelength_m < length)
     warnings.push_back(fmt::format(

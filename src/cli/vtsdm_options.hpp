@@ -8,7 +8,7 @@
 
 #include "common.hpp"
 #include "trackwave/params/parameter_files.hpp"
-#include "trackwave/vtsdm/dynamics.hpp"
+#include "trackwave/vtsdm/simulation.hpp"
 
 namespace trackwave::cli {
 

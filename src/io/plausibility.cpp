@@ -115,88 +115,103 @@ std::size_t LastFinite(const std::vector<double>& v) {
 
 }  // namespace
 
-Plausibility CheckPlausibility(const RawTable& t) {
-  Plausibility out;
-  const std::size_t n = t.chainage_m.size();
+namespace {
 
-  // Spacing. Recording cars sample longitudinal level and alignment every 0.1-1 m (0.25 m is the
+// The rows' spacing: returns the median step [m]; refuses one no geometry record has.
+double CheckSpacing(const RawTable& t) {
+  const std::size_t n = t.chainage_m.size();
+  // Recording cars sample longitudinal level and alignment every 0.1-1 m (0.25 m is the
   // EN 13848 norm, 0.5 m on older cars). A median step below 0.05 m is a chainage in kilometres
   // (0.25 m written as 0.00025) or in some other unit; above 10 m the record cannot show even
   // the 25-70 m D2 band with the few samples per wave a filter needs, and a level record that
   // coarse is a unit mistake (e.g. chainage in decimetres) or not a geometry record at all.
   std::size_t at = n;
-  out.median_step_m = MedianStep(t.chainage_m, at);
-  if (HasLevelOrAlignment(t) && out.median_step_m > 0 &&
-      (out.median_step_m < kMinRowSpacingM || out.median_step_m > kMaxRowSpacingM)) {
-    const bool small = out.median_step_m < kMinRowSpacingM;
+  const double median_step_m = MedianStep(t.chainage_m, at);
+  if (HasLevelOrAlignment(t) && median_step_m > 0 &&
+      (median_step_m < kMinRowSpacingM || median_step_m > kMaxRowSpacingM)) {
+    const bool small = median_step_m < kMinRowSpacingM;
     throw InputError(fmt::format(
         "{}: chainage: rows {:.6g} m apart (median step; e.g. line {} at {:.10g} m, line {} at {:.10g} m): expected "
         "{:g}-{:g} m between the rows of a longitudinal level or alignment record (recording cars sample every "
         "0.1-1 m){}",
-        t.origin, out.median_step_m, t.LineOf(at), t.chainage_m[at], t.LineOf(at + 1), t.chainage_m[at + 1],
+        t.origin, median_step_m, t.LineOf(at), t.chainage_m[at], t.LineOf(at + 1), t.chainage_m[at + 1],
         kMinRowSpacingM, kMaxRowSpacingM,
         small ? ": is the chainage in km? (chainage_m is metres; a profile can say chainage format = \"km\")"
               : ": is the chainage in another unit, or the file decimated?"));
   }
+  return median_step_m;
+}
 
+// Gauge deviation. A wheelset drops between the rails some 30-40 mm wide of nominal and flanges
+// bind some 10-20 mm tight of it; a deviation beyond 100 mm is no track. Values near 1435 mm
+// (1524 mm in Finland, 1520 mm in Russia) are an absolute gauge in this channel.
+void CheckGauge(const RawTable& t, const std::vector<double>& v) {
+  const double* x = v.data();
+  const std::size_t size = v.size();
+  // One branch-free pass for the largest |value| (NaN compares false); the loop that finds the
+  // offending line runs only for a file that is refused.
+  double worst = 0;
+  for (std::size_t i = 0; i < size; ++i) worst = std::max(worst, std::abs(x[i]));
+  if (!(worst > kMaxGaugeDeviationM)) return;
+  std::size_t i = 0;
+  while (!(std::abs(x[i]) > kMaxGaugeDeviationM)) ++i;
+  throw InputError(fmt::format(
+      "{}: line {}: gauge {:g} mm: expected a gauge deviation from nominal, |deviation| <= {:g} mm (a "
+      "wheelset drops between the rails at some +35 mm){}",
+      t.origin, t.LineOf(i), x[i] * 1e3, kMaxGaugeDeviationM * 1e3,
+      std::abs(x[i]) > 1.0 ? ": this is an absolute gauge (nominal 1435 mm, 1524 mm in Finland); read the "
+                             "gauge-deviation column instead"
+                           : ""));
+}
+
+// One geometry channel's coverage and flatness: warnings to `out`, or refused.
+void CheckChannel(const RawTable& t, Channel c, const std::vector<double>& v, Plausibility& out) {
+  const ChannelInfo& info = Info(c);
+  const std::size_t size = v.size();
+  // Flatness. Exports resolve 0.01 mm and measured track varies by tenths of mm at least
+  // (new slab track, sensor noise alone some 0.05 mm): a standard deviation below 1e-3 mm over
+  // hundreds of samples is values in metres read as mm (a 1 mm wave written 0.001) or a dead,
+  // constant channel. Below 0.05 mm the data could still be real: warned.
+  const Moments m = FiniteMoments(v);
+  // Coverage. A channel missing in most rows (a failed sensor) is read, but its sections are
+  // not scored where it is missing: said once for the file, not left to a column of n/a.
+  if ((IsLongitudinalLevel(c) || IsAlignment(c)) && size >= 2 && m.count < 0.5 * static_cast<double>(size)) {
+    const auto valid = static_cast<std::size_t>(m.count);
+    out.warnings.push_back(
+        {"suspect_coverage", 0,
+         valid == 0 ? fmt::format("{}: no value in any of its {} rows is a number: a dead channel (its sections "
+                                  "have no statistics)", info.name, size)
+                    : fmt::format("{}: only {} of its {} values ({:.0f} %) are numbers: a failing sensor? sections "
+                                  "where it is missing are not scored", info.name, valid, size,
+                                  100.0 * m.count / static_cast<double>(size))});
+  }
+  if (m.count < static_cast<double>(kStdCheckMinSamples)) return;
+  const auto count = static_cast<std::size_t>(m.count);
+  const double sd = m.StandardDeviation();
+  if (sd < kMinChannelStdM)
+    throw InputError(fmt::format(
+        "{}: channel {}, lines {}-{}: standard deviation {:.2g} mm over {} samples: expected measured track "
+        "(at least {:g} mm): values in metres rather than mm (give the column's unit as \"m\"), or a dead "
+        "channel (leave it out of the profile)",
+        t.origin, info.name, t.LineOf(FirstFinite(v)), t.LineOf(LastFinite(v)), sd * 1e3, count,
+        kMinChannelStdM * 1e3));
+  if (sd < kSuspectChannelStdM)
+    out.warnings.push_back(
+        {"suspect_units", 0,
+         fmt::format("{}: standard deviation {:.2g} mm over {} samples, smoother than measured track (tenths "
+                     "of mm): values in metres rather than mm?",
+                     info.name, sd * 1e3, count)});
+}
+
+}  // namespace
+
+Plausibility CheckPlausibility(const RawTable& t) {
+  Plausibility out;
+  out.median_step_m = CheckSpacing(t);
   for (const auto& [c, v] : t.values) {
-    const ChannelInfo& info = Info(c);
-    if (!info.geometry) continue;
-    // Gauge deviation. A wheelset drops between the rails some 30-40 mm wide of nominal and
-    // flanges bind some 10-20 mm tight of it; a deviation beyond 100 mm is no track. Values near
-    // 1435 mm (1524 mm in Finland, 1520 mm in Russia) are an absolute gauge in this channel.
-    const double* x = v.data();
-    const std::size_t size = v.size();
-    if (c == Channel::kGauge) {
-      // One branch-free pass for the largest |value| (NaN compares false); the loop that finds
-      // the offending line runs only for a file that is refused.
-      double worst = 0;
-      for (std::size_t i = 0; i < size; ++i) worst = std::max(worst, std::abs(x[i]));
-      if (worst > kMaxGaugeDeviationM) {
-        std::size_t i = 0;
-        while (!(std::abs(x[i]) > kMaxGaugeDeviationM)) ++i;
-        throw InputError(fmt::format(
-            "{}: line {}: gauge {:g} mm: expected a gauge deviation from nominal, |deviation| <= {:g} mm (a "
-            "wheelset drops between the rails at some +35 mm){}",
-            t.origin, t.LineOf(i), x[i] * 1e3, kMaxGaugeDeviationM * 1e3,
-            std::abs(x[i]) > 1.0 ? ": this is an absolute gauge (nominal 1435 mm, 1524 mm in Finland); read the "
-                                   "gauge-deviation column instead"
-                                 : ""));
-      }
-    }
-    // Flatness. Exports resolve 0.01 mm and measured track varies by tenths of mm at least
-    // (new slab track, sensor noise alone some 0.05 mm): a standard deviation below 1e-3 mm over
-    // hundreds of samples is values in metres read as mm (a 1 mm wave written 0.001) or a dead,
-    // constant channel. Below 0.05 mm the data could still be real: warned.
-    const Moments m = FiniteMoments(v);
-    // Coverage. A channel missing in most rows (a failed sensor) is read, but its sections are
-    // not scored where it is missing: said once for the file, not left to a column of n/a.
-    if ((IsLongitudinalLevel(c) || IsAlignment(c)) && size >= 2 && m.count < 0.5 * static_cast<double>(size)) {
-      const auto valid = static_cast<std::size_t>(m.count);
-      out.warnings.push_back(
-          {"suspect_coverage", 0,
-           valid == 0 ? fmt::format("{}: no value in any of its {} rows is a number: a dead channel (its sections "
-                                    "have no statistics)", info.name, size)
-                      : fmt::format("{}: only {} of its {} values ({:.0f} %) are numbers: a failing sensor? sections "
-                                    "where it is missing are not scored", info.name, valid, size,
-                                    100.0 * m.count / static_cast<double>(size))});
-    }
-    if (m.count < static_cast<double>(kStdCheckMinSamples)) continue;
-    const auto count = static_cast<std::size_t>(m.count);
-    const double sd = m.StandardDeviation();
-    if (sd < kMinChannelStdM)
-      throw InputError(fmt::format(
-          "{}: channel {}, lines {}-{}: standard deviation {:.2g} mm over {} samples: expected measured track "
-          "(at least {:g} mm): values in metres rather than mm (give the column's unit as \"m\"), or a dead "
-          "channel (leave it out of the profile)",
-          t.origin, info.name, t.LineOf(FirstFinite(v)), t.LineOf(LastFinite(v)), sd * 1e3, count,
-          kMinChannelStdM * 1e3));
-    if (sd < kSuspectChannelStdM)
-      out.warnings.push_back(
-          {"suspect_units", 0,
-           fmt::format("{}: standard deviation {:.2g} mm over {} samples, smoother than measured track (tenths "
-                       "of mm): values in metres rather than mm?",
-                       info.name, sd * 1e3, count)});
+    if (!Info(c).geometry) continue;
+    if (c == Channel::kGauge) CheckGauge(t, v);
+    CheckChannel(t, c, v, out);
   }
   return out;
 }

@@ -12,7 +12,7 @@
 #include "trackwave/core/names.hpp"
 #include "trackwave/core/units.hpp"
 #include "trackwave/io/builtin_profiles.hpp"
-#include "trackwave/io/reader.hpp"
+#include "trackwave/io/file_bytes.hpp"
 
 namespace trackwave::io {
 

@@ -17,7 +17,7 @@
 
 #include "trackwave/core/error.hpp"
 #include "trackwave/core/names.hpp"
-#include "trackwave/io/reader.hpp"
+#include "trackwave/io/file_bytes.hpp"
 #include "trackwave/params/parameter_files.hpp"
 
 namespace trackwave::params::detail {

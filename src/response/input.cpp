@@ -11,7 +11,7 @@
 #include "trackwave/core/error.hpp"
 #include "trackwave/core/units.hpp"
 #include "trackwave/dsp/masked.hpp"
-#include "trackwave/vtsdm/dynamics.hpp"
+#include "trackwave/vtsdm/modal.hpp"
 
 namespace trackwave::response {
 
@@ -35,7 +35,7 @@ double MetadataNumber(const TrackRecord& r, const char* key, double fallback) {
 
 }  // namespace
 
-CarbodySettling CarbodySettlingTime(const vtsdm::VehicleParameters& vehicle, double tolerance) {
+CarbodySettling CarbodySettlingTime(const vtsdm::AssembledVehicle& vehicle, double tolerance) {
   if (!(tolerance > 0 && tolerance < 1)) throw ConfigError(fmt::format("settling tolerance {}: expected 0-1", tolerance));
   CarbodySettling out;
   for (const auto& m : vtsdm::ModalAnalysis(vehicle)) {

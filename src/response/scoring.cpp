@@ -127,7 +127,8 @@ ResponseAnalysis ScoreResponse(const TrackRecord& record, const ResponseOptions&
 
   // Not scored after each lead-in: the carbody's build-up, at the run's fastest section speed.
   InputOptions input = options.input;
-  const CarbodySettling settling = CarbodySettlingTime(options.vehicle);
+  const vtsdm::AssembledVehicle vehicle(options.vehicle);  // once, for the settling and every engine run
+  const CarbodySettling settling = CarbodySettlingTime(vehicle);
   input.settle_m = settling.time_s * fastest;
   // The wheel forces' 20 Hz low-pass at the slowest section speed (input.hpp).
   if (std::isfinite(slowest)) input.wheel_lowpass_speed_ms = slowest;
@@ -161,7 +162,7 @@ ResponseAnalysis ScoreResponse(const TrackRecord& record, const ResponseOptions&
   };
   auto linear_at = [&](double v) -> const vtsdm::LinearisedVehicle& {
     auto& p = linear[v];
-    if (!p) p = std::make_unique<vtsdm::LinearisedVehicle>(options.vehicle, v);
+    if (!p) p = std::make_unique<vtsdm::LinearisedVehicle>(vehicle, v);
     return *p;
   };
   FrfTableCache tables;  // one transfer table per speed and FFT size, for all segments
@@ -172,9 +173,9 @@ ResponseAnalysis ScoreResponse(const TrackRecord& record, const ResponseOptions&
     const auto& ps = prepared.segments[s];
     vtsdm::ResponseSeries r;
     if (options.engine == Engine::kTime) {  // nonlinear: a run over each band's input
-      r = vtsdm::SimulateTrackInput(options.vehicle, ps.input, time_options(v));
+      r = vtsdm::SimulateTrackInput(vehicle, ps.input, time_options(v));
       if (ps.separate_wheel_input())
-        TakeWheelOutputs(r, vtsdm::SimulateTrackInput(options.vehicle, ps.wheel_input, time_options(v)));
+        TakeWheelOutputs(r, vtsdm::SimulateTrackInput(vehicle, ps.wheel_input, time_options(v)));
     } else {  // linear: both bands in one pass, equal to a run over each to rounding
       r = ps.separate_wheel_input()
               ? ApplyFrfBands(linear_at(v), ps.input, ps.wheel_input, kFrfBlockSize, kFrfMemoryTolerance, &tables)
@@ -441,9 +442,9 @@ ResponseAnalysis ScoreResponse(const TrackRecord& record, const ResponseOptions&
           if (!x->empty()) TaperWindow(*x, rise, fall, taper);
         return win;
       };
-      auto t = vtsdm::SimulateTrackInput(options.vehicle, window_of(ps.input), time_options(sr.speed_ms));
+      auto t = vtsdm::SimulateTrackInput(vehicle, window_of(ps.input), time_options(sr.speed_ms));
       if (ps.separate_wheel_input())
-        TakeWheelOutputs(t, vtsdm::SimulateTrackInput(options.vehicle, window_of(ps.wheel_input), time_options(sr.speed_ms)));
+        TakeWheelOutputs(t, vtsdm::SimulateTrackInput(vehicle, window_of(ps.wheel_input), time_options(sr.speed_ms)));
       SmoothQOverP(t, ps.input.spacing_m);
       sr.frf_max_acc_z_ms2 = sr.max_acc_z_ms2[0];
       sr.engine = "time";

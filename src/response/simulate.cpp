@@ -37,7 +37,8 @@ MeasuredSimulation SimulateRecord(const vtsdm::VehicleParameters& vehicle, const
                                   const InputOptions& input, const vtsdm::SimulationOptions& options) {
   // Not scored after each lead-in: the carbody's build-up at this speed (input.hpp).
   InputOptions in = input;
-  const CarbodySettling settling = CarbodySettlingTime(vehicle);
+  const vtsdm::AssembledVehicle assembled(vehicle);  // once, for the settling and every segment's runs
+  const CarbodySettling settling = CarbodySettlingTime(assembled);
   in.settle_m = settling.time_s * options.speed_ms;
   in.wheel_lowpass_speed_ms = options.speed_ms;  // the wheel forces' 20 Hz low-pass (input.hpp)
   const PreparedInput prepared = PrepareInput(record, in);
@@ -78,8 +79,8 @@ MeasuredSimulation SimulateRecord(const vtsdm::VehicleParameters& vehicle, const
       if (k >= k0 && k < k1) s.bridged_in_window += ps.bridged[k];
     }
     s.bridged = ps.bridged;
-    s.series = vtsdm::SimulateTrackInput(vehicle, ps.input, o);
-    if (ps.separate_wheel_input()) TakeWheelOutputs(s.series, vtsdm::SimulateTrackInput(vehicle, ps.wheel_input, o));
+    s.series = vtsdm::SimulateTrackInput(assembled, ps.input, o);
+    if (ps.separate_wheel_input()) TakeWheelOutputs(s.series, vtsdm::SimulateTrackInput(assembled, ps.wheel_input, o));
     SmoothQOverP(s.series, h);
     s.status = s.series.status;
     s.message = s.series.message;

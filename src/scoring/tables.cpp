@@ -10,6 +10,7 @@
 #include "trackwave/core/numbers.hpp"
 #include "trackwave/core/error.hpp"
 #include "trackwave/core/units.hpp"
+#include "trackwave/io/file_bytes.hpp"
 #include "trackwave/io/reader.hpp"
 
 namespace trackwave::scoring {

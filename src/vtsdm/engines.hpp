@@ -4,12 +4,13 @@
 // on the flexible slab track (flexible_stepper.cpp), both driven by a RunSpec and reporting
 // through a Recorder. Run() validates the options and picks one.
 #include "recorder.hpp"
-#include "trackwave/vtsdm/dynamics.hpp"
+#include "trackwave/vtsdm/simulation.hpp"
+#include "trackwave/vtsdm/vehicle_model.hpp"
 
 namespace trackwave::vtsdm::detail {
 
-SimulationResult RunRigid(const VehicleParameters& vehicle, const RunSpec& spec, const SimulationOptions& o);
-SimulationResult RunFlexible(const VehicleParameters& vehicle, const RunSpec& spec, const SimulationOptions& o);
-SimulationResult Run(const VehicleParameters& vehicle, const RunSpec& spec, const SimulationOptions& o);
+SimulationResult RunRigid(const VehicleModel& m, const RunSpec& spec, const SimulationOptions& o);
+SimulationResult RunFlexible(const VehicleModel& m, const RunSpec& spec, const SimulationOptions& o);
+SimulationResult Run(const VehicleModel& m, const RunSpec& spec, const SimulationOptions& o);
 
 }  // namespace trackwave::vtsdm::detail

@@ -15,7 +15,7 @@ namespace trackwave::vtsdm {
 using detail::Run;
 using detail::RunSpec;
 
-SimulationResult SimulateSine(const VehicleParameters& vehicle, const SineExcitation& sine, const SimulationOptions& o) {
+SimulationResult SimulateSine(const AssembledVehicle& vehicle, const SineExcitation& sine, const SimulationOptions& o) {
   if (!(sine.wavelength_m > 0) || !(sine.amplitude_m >= 0) || sine.waves < 3)
     throw ConfigError(fmt::format("sine: wavelength {} m, amplitude {} m, {} waves: expected wavelength > 0, "
                                   "amplitude >= 0 and at least 3 waves", sine.wavelength_m, sine.amplitude_m, sine.waves));
@@ -50,7 +50,7 @@ SimulationResult SimulateSine(const VehicleParameters& vehicle, const SineExcita
   spec.lead_end_m = x1;  // the leading wheelset leaves the sine: the end of the a_max window
   spec.window_start_m = x1 - 3 * sine.wavelength_m;
   spec.window_end_m = x1;
-  return Run(vehicle, spec, o);
+  return Run(vehicle.model(), spec, o);
 }
 
 }  // namespace trackwave::vtsdm

@@ -112,8 +112,7 @@ double FlexibleTrackStepper::max_rail_deflection_m() const {
   return down;
 }
 
-SimulationResult RunFlexible(const VehicleParameters& vehicle, const RunSpec& spec, const SimulationOptions& o) {
-  const VehicleModel m = AssembleVehicle(vehicle);
+SimulationResult RunFlexible(const VehicleModel& m, const RunSpec& spec, const SimulationOptions& o) {
   const CreepModel creep = LinearCreep(m, o.speed_ms);
   const double lead0 = spec.lead_start_m;
   FlexibleTrackStepper stepper(m, creep, o, lead0);

@@ -11,19 +11,19 @@
 #include "trackwave/core/error.hpp"
 #include "trackwave/core/units.hpp"
 #include "trackwave/vtsdm/contact.hpp"
-#include "trackwave/vtsdm/dynamics.hpp"
+#include "trackwave/vtsdm/frequency_response.hpp"
 #include "trackwave/vtsdm/vehicle_model.hpp"
 
 namespace trackwave::vtsdm {
 
 namespace {
-double AccelerationPerAmplitude(const VehicleParameters& vehicle, double speed_ms, double wavelength_m,
+double AccelerationPerAmplitude(const AssembledVehicle& vehicle, double speed_ms, double wavelength_m,
                                 const CarbodyPoint& point, bool lateral,
                                 std::complex<double> rail_receptance = std::complex<double>(0, 0)) {
   if (!(speed_ms > 0) || !(wavelength_m > 0))
     throw ConfigError(fmt::format("frequency response: speed {} m/s, wavelength {} m: expected both > 0", speed_ms,
                                   wavelength_m));
-  const VehicleModel m = AssembleVehicle(vehicle);
+  const VehicleModel& m = vehicle.model();
   using Complex = std::complex<double>;
   const double hertz = HertzStiffnessAt(m.static_wheel_load_n, m.params.HertzConstant());
   // On a flexible track the Hertz spring is in series with the rail's receptance under the wheel.
@@ -51,23 +51,23 @@ double AccelerationPerAmplitude(const VehicleParameters& vehicle, double speed_m
 }
 }  // namespace
 
-double VerticalAccelerationPerAmplitude(const VehicleParameters& vehicle, double speed_ms, double wavelength_m,
+double VerticalAccelerationPerAmplitude(const AssembledVehicle& vehicle, double speed_ms, double wavelength_m,
                                         const CarbodyPoint& point) {
   return AccelerationPerAmplitude(vehicle, speed_ms, wavelength_m, point, false);
 }
 
-double VerticalAccelerationPerAmplitude(const VehicleParameters& vehicle, double speed_ms, double wavelength_m,
+double VerticalAccelerationPerAmplitude(const AssembledVehicle& vehicle, double speed_ms, double wavelength_m,
                                         const CarbodyPoint& point, std::complex<double> rail_receptance_m_per_n) {
   return AccelerationPerAmplitude(vehicle, speed_ms, wavelength_m, point, false, rail_receptance_m_per_n);
 }
 
-double LateralAccelerationPerAmplitude(const VehicleParameters& vehicle, double speed_ms, double wavelength_m,
+double LateralAccelerationPerAmplitude(const AssembledVehicle& vehicle, double speed_ms, double wavelength_m,
                                        const CarbodyPoint& point) {
   return AccelerationPerAmplitude(vehicle, speed_ms, wavelength_m, point, true);
 }
 
-double LateralStabilityMargin(const VehicleParameters& vehicle, double speed_ms) {
-  const VehicleModel m = AssembleVehicle(vehicle);
+double LateralStabilityMargin(const AssembledVehicle& vehicle, double speed_ms) {
+  const VehicleModel& m = vehicle.model();
   const CreepModel creep = LinearCreep(m, speed_ms);
   const double kh = HertzStiffnessAt(m.static_wheel_load_n, m.params.HertzConstant());
   Eigen::MatrixXd k = m.stiffness + creep.stiffness;

@@ -43,6 +43,7 @@ struct LinearisedVehicle::Impl {
   std::array<Eigen::VectorXd, kWheels> b_vertical;
   std::array<Eigen::VectorXd, kWheelsets> b_lateral;
 
+  void MakeConjugatesExact();
   // Output o from the position outputs y (22) of input channel `in` at (kappa, w).
   void Outputs(double kappa, double w, int in, const Complex* y, Complex* out) const {
     const Complex iw(0, w);
@@ -58,11 +59,11 @@ struct LinearisedVehicle::Impl {
   }
 };
 
-LinearisedVehicle::LinearisedVehicle(const VehicleParameters& vehicle, double speed_ms) : impl_(std::make_unique<Impl>()) {
+LinearisedVehicle::LinearisedVehicle(const AssembledVehicle& vehicle, double speed_ms) : impl_(std::make_unique<Impl>()) {
   if (!(speed_ms > 0 && speed_ms < 200))
     throw ConfigError(fmt::format("linearised vehicle: speed {} m/s: expected 0 < v < 200 m/s", speed_ms));
   Impl& d = *impl_;
-  const VehicleModel m = AssembleVehicle(vehicle);
+  const VehicleModel& m = vehicle.model();
   const CreepModel creep = LinearCreep(m, speed_ms);
   d.speed = speed_ms;
   d.p0 = m.static_wheel_load_n;
@@ -113,22 +114,26 @@ LinearisedVehicle::LinearisedVehicle(const VehicleParameters& vehicle, double sp
   };
   for (int j = 0; j < kWheels; ++j) d.r_vertical[j] = modal_input(d.b_vertical[j]);
   for (int s = 0; s < kWheelsets; ++s) d.r_lateral[s] = modal_input(d.b_lateral[s]);
-  // A is real: its modes are real or come in conjugate pairs, with conjugate eigenvalues, output
-  // rows and modal inputs. Made exact here (the solver leaves differences of about 1e-10 between
-  // partners), so that every transfer function satisfies T(-kappa) = conj(T(kappa)) to
-  // rounding: else the frf engine, which applies a slow pair's pole part recursively from one
-  // member (response/frf_engine.cpp), leaves a tail of that size in its FFT part.
+  d.MakeConjugatesExact();
+}
+
+// A is real: its modes are real or come in conjugate pairs, with conjugate eigenvalues, output
+// rows and modal inputs. Made exact here (the solver leaves differences of about 1e-10 between
+// partners), so that every transfer function satisfies T(-kappa) = conj(T(kappa)) to rounding:
+// else the frf engine, which applies a slow pair's pole part recursively from one member
+// (response/frf_engine.cpp), leaves a tail of that size in its FFT part.
+void LinearisedVehicle::Impl::MakeConjugatesExact() {
   auto conjugate_into = [&](int from, int to) {
-    d.lambda(to) = std::conj(d.lambda(from));
-    d.ov.col(to) = d.ov.col(from).conjugate();
-    for (auto& r : d.r_vertical) r(to) = std::conj(r(from));
-    for (auto& r : d.r_lateral) r(to) = std::conj(r(from));
+    lambda(to) = std::conj(lambda(from));
+    ov.col(to) = ov.col(from).conjugate();
+    for (auto& r : r_vertical) r(to) = std::conj(r(from));
+    for (auto& r : r_lateral) r(to) = std::conj(r(from));
   };
   std::vector<bool> done(kStates, false);
   for (int k = 0; k < kStates; ++k) {
     if (done[k]) continue;
     done[k] = true;
-    const Complex l = d.lambda(k);
+    const Complex l = lambda(k);
     if (l.imag() == 0) {
       conjugate_into(k, k);  // real: drops the imaginary rounding
       continue;
@@ -136,8 +141,8 @@ LinearisedVehicle::LinearisedVehicle(const VehicleParameters& vehicle, double sp
     int partner = -1;
     double best = std::numeric_limits<double>::infinity();
     for (int j = 0; j < kStates; ++j)
-      if (!done[j] && std::abs(d.lambda(j) - std::conj(l)) < best) {
-        best = std::abs(d.lambda(j) - std::conj(l));
+      if (!done[j] && std::abs(lambda(j) - std::conj(l)) < best) {
+        best = std::abs(lambda(j) - std::conj(l));
         partner = j;
       }
     if (partner < 0 || best > 1e-8 * std::abs(l))

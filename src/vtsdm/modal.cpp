@@ -9,7 +9,7 @@
 #include "rigid_system.hpp"
 #include "trackwave/core/error.hpp"
 #include "trackwave/core/units.hpp"
-#include "trackwave/vtsdm/dynamics.hpp"
+#include "trackwave/vtsdm/modal.hpp"
 
 namespace trackwave::vtsdm {
 
@@ -92,8 +92,8 @@ std::string WheelsetPattern(const VehicleModel& m, const Eigen::VectorXd& phi, D
 
 }  // namespace
 
-std::vector<Mode> ModalAnalysis(const VehicleParameters& vehicle) {
-  const VehicleModel m = AssembleVehicle(vehicle);
+std::vector<Mode> ModalAnalysis(const AssembledVehicle& vehicle) {
+  const VehicleModel& m = vehicle.model();
   const Eigen::MatrixXd k = m.stiffness + detail::LinearContactStiffness(m);
   Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> solver(k, m.mass);
   if (solver.info() != Eigen::Success) throw NumericalError("modal analysis: the eigenvalue solver failed");

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "rigid_system.hpp"
-#include "trackwave/vtsdm/dynamics.hpp"
+#include "trackwave/vtsdm/simulation.hpp"
 
 namespace trackwave::vtsdm::detail {
 

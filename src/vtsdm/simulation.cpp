@@ -15,8 +15,7 @@ namespace detail {
 
 // The vehicle on rigid rails: the one Newmark/Newton loop (vehicle_stepper.hpp) with rails that
 // do not move.
-SimulationResult RunRigid(const VehicleParameters& vehicle, const RunSpec& spec, const SimulationOptions& o) {
-  const VehicleModel m = AssembleVehicle(vehicle);
+SimulationResult RunRigid(const VehicleModel& m, const RunSpec& spec, const SimulationOptions& o) {
   const CreepModel creep = LinearCreep(m, o.speed_ms);
   const double lead0 = spec.lead_start_m;
   auto wheel_x = [&](double lead, int j) { return lead - (m.wheelset_x_m[0] - m.wheelset_x_m[j / 2]); };
@@ -53,9 +52,9 @@ SimulationResult RunRigid(const VehicleParameters& vehicle, const RunSpec& spec,
   return rec.Finish(0);
 }
 
-SimulationResult Run(const VehicleParameters& vehicle, const RunSpec& spec, const SimulationOptions& o) {
+SimulationResult Run(const VehicleModel& m, const RunSpec& spec, const SimulationOptions& o) {
   if (auto why = o.Validate(); !why.empty()) throw ConfigError("simulation: " + why);
-  return o.flexible_track ? RunFlexible(vehicle, spec, o) : RunRigid(vehicle, spec, o);
+  return o.flexible_track ? RunFlexible(m, spec, o) : RunRigid(m, spec, o);
 }
 
 }  // namespace detail
@@ -73,8 +72,8 @@ std::string SimulationOptions::Validate() const {
   return newmark.Validate();
 }
 
-double StaticRunDrift(const VehicleParameters& vehicle, double speed_ms, double seconds) {
-  const VehicleModel m = AssembleVehicle(vehicle);
+double StaticRunDrift(const AssembledVehicle& vehicle, double speed_ms, double seconds) {
+  const VehicleModel& m = vehicle.model();
   RigidTrackSystem sys(m, [](double, double& l, double& r) { l = r = 0; }, speed_ms, 0.0);
   const Eigen::VectorXd q0 = StaticEquilibrium(m, sys);
   // Level rigid rails, each contact restrained (no creep): the run must stay where it started.

@@ -16,6 +16,7 @@
 
 #include "trackwave/core/error.hpp"
 #include "trackwave/core/units.hpp"
+#include "trackwave/vtsdm/frequency_response.hpp"
 
 namespace trackwave::vtsdm {
 
@@ -241,6 +242,7 @@ class ThresholdSearch {
   ThresholdResult Compute();
 
  private:
+  static std::shared_ptr<const PreparedTrack> PrepareTrackOnce(const ThresholdOptions& o);
   double Steady(double speed_ms, double wavelength_m) const;
   RunOutcome AMax(std::size_t s, double wavelength_m, double amplitude_m);
   double Duration(std::size_t s, double wavelength_m) const { return o_.waves * wavelength_m / o_.speeds_ms[s]; }
@@ -266,12 +268,12 @@ class ThresholdSearch {
   void FitLinearFactor(std::size_t s, std::vector<std::string>& warnings);
   void FitRegressions(std::vector<std::string>& warnings);
 
-  const VehicleParameters& vehicle_;
   const ThresholdOptions& o_;
   const std::size_t nl_, ns_, na_;
   const bool paper_, prune_, amplitude_shortcut_;
   ThresholdResult result_;
-  std::shared_ptr<const PreparedTrack> track_;
+  const std::shared_ptr<const PreparedTrack> track_;  ///< null: each run builds its own, or rigid rails
+  const AssembledVehicle vehicle_;                    ///< once, for every steady response and run
   JobPool pool_;
   std::mutex mutex_;
   std::vector<std::vector<std::string>> run_warnings_, row_warnings_;
@@ -293,19 +295,22 @@ class ThresholdSearch {
 };
 
 ThresholdSearch::ThresholdSearch(const VehicleParameters& vehicle, const ThresholdOptions& o)
-    : vehicle_(vehicle), o_(o), nl_(o.wavelengths_m.size()), ns_(o.speeds_ms.size()), na_(o.amplitudes_m.size()),
+    : o_(o), nl_(o.wavelengths_m.size()), ns_(o.speeds_ms.size()), na_(o.amplitudes_m.size()),
       paper_(o.protocol == Protocol::kPaper), prune_(paper_ && o.prune_fraction > 0),
-      amplitude_shortcut_(paper_ && o.amplitude_tolerance > 0 && na_ > 2), run_warnings_(ns_), row_warnings_(ns_),
+      amplitude_shortcut_(paper_ && o.amplitude_tolerance > 0 && na_ > 2), track_(PrepareTrackOnce(o)),
+      vehicle_(vehicle), run_warnings_(ns_), row_warnings_(ns_),
       steady_peak_(ns_, 0), in_flight_(ns_, 0), at_continuous_(ns_, 0), grid_a_max_(ns_, std::nan("")),
       peak_a_max_(ns_, std::nan("")), refine_runs_(ns_), refine_in_flight_(ns_, 0),
       amplitude_queued_(ns_, std::vector<char>(na_, 0)), amplitude_failed_(ns_, 0),
       amplitude_status_(ns_, std::vector<RunStatus>(na_, RunStatus::kOk)), amplitude_in_flight_(ns_, 0) {
   result_.vehicle = vehicle.name;
-  // The flexible track's windows do not depend on the speed: factorised once for every run.
-  if (paper_ && o.simulation.flexible_track && !o.simulation.prepared_track) {
-    if (auto why = o.simulation.track.Validate(); !why.empty()) throw ConfigError("thresholds: track: " + why);
-    track_ = PrepareTrack(o.simulation.track, o.simulation.newmark);
-  }
+}
+
+// The flexible track's windows do not depend on the speed: factorised once for every run.
+std::shared_ptr<const PreparedTrack> ThresholdSearch::PrepareTrackOnce(const ThresholdOptions& o) {
+  if (o.protocol != Protocol::kPaper || !o.simulation.flexible_track || o.simulation.prepared_track) return nullptr;
+  if (auto why = o.simulation.track.Validate(); !why.empty()) throw ConfigError("thresholds: track: " + why);
+  return PrepareTrack(o.simulation.track, o.simulation.newmark);
 }
 
 ThresholdResult ThresholdSearch::Compute() {

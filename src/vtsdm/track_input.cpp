@@ -64,13 +64,13 @@ std::string RailInput::Validate() const {
   return {};
 }
 
-ResponseSeries SimulateTrackInput(const VehicleParameters& vehicle, const RailInput& in, const SimulationOptions& options) {
+ResponseSeries SimulateTrackInput(const AssembledVehicle& vehicle, const RailInput& in, const SimulationOptions& options) {
   if (auto why = in.Validate(); !why.empty()) throw ConfigError("track input: " + why);
-  const VehicleModel m = AssembleVehicle(vehicle);
+  const VehicleModel& m = vehicle.model();
   const double h = in.spacing_m;
   const std::size_t n = in.size();
   const double x_lead = m.wheelset_x_m[0];  // leading wheelset ahead of the carbody centre
-  const double xb = 0.5 * vehicle.bogie_spacing_m;
+  const double xb = 0.5 * m.params.bogie_spacing_m;
   auto left = std::make_shared<UniformSpline>(in.left_m, h);
   auto right = std::make_shared<UniformSpline>(in.right_m, h);
   detail::RunSpec spec;
@@ -133,7 +133,7 @@ ResponseSeries SimulateTrackInput(const VehicleParameters& vehicle, const RailIn
     prev = cur;
     u_prev = u;
   };
-  const SimulationResult r = detail::Run(vehicle, spec, o);
+  const SimulationResult r = detail::Run(m, spec, o);
   out.status = r.status;
   out.message = r.message;
   out.steps = r.steps;

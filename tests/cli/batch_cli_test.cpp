@@ -21,7 +21,7 @@
 #include <thread>
 
 #include "trackwave/app/lock.hpp"
-#include "trackwave/io/reader.hpp"
+#include "trackwave/io/file_bytes.hpp"
 #include "../app/test_support.hpp"
 
 namespace {

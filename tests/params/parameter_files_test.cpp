@@ -11,7 +11,7 @@
 #include "trackwave/core/names.hpp"
 #include "trackwave/io/reader.hpp"
 #include "trackwave/params/parameter_files.hpp"
-#include "trackwave/vtsdm/dynamics.hpp"
+#include "trackwave/vtsdm/modal.hpp"
 #include "trackwave/vtsdm/thresholds.hpp"
 
 namespace trackwave::params {
@@ -130,9 +130,9 @@ TEST(ParameterFiles, LongitudinalElementsInPitchIsAChoice) {
   // The figures: bogie pitch 5.89 Hz with the longitudinal springs acting in pitch and
   // about 4.9 without; carbody pitch damping 0.152 with the yaw dampers' share and 0.048
   // without. Tolerances: the last printed digit.
-  const auto with = vtsdm::ModalAnalysis(ParseVehicleToml(Crh380Text(), "v.toml"));
-  const auto without = vtsdm::ModalAnalysis(
-      ParseVehicleToml(Crh380Text() + "\n[model]\nlongitudinal_elements_in_pitch = false\n", "v.toml"));
+  const auto with = vtsdm::ModalAnalysis(vtsdm::AssembledVehicle(ParseVehicleToml(Crh380Text(), "v.toml")));
+  const auto without = vtsdm::ModalAnalysis(vtsdm::AssembledVehicle(
+      ParseVehicleToml(Crh380Text() + "\n[model]\nlongitudinal_elements_in_pitch = false\n", "v.toml")));
   double zeta_with = 0, zeta_without = 0;
   EXPECT_NEAR(Frequency(with, "carbody pitch", &zeta_with), 1.193, 0.001);
   Frequency(without, "carbody pitch", &zeta_without);
@@ -172,7 +172,7 @@ TEST(ParameterFiles, ManchesterBenchmarkCar) {
   // with the primary ones (bogie mass neglected: within 1 %, the bogie bounce is 7 times higher).
   const double per_bogie = 1 / (1 / (2 * p.secondary.vertical_stiffness_n_per_m) + 1 / (4 * p.primary.vertical_stiffness_n_per_m));
   const double closed = std::sqrt(2 * per_bogie / p.carbody.mass_kg) / (2 * M_PI);
-  EXPECT_NEAR(Frequency(vtsdm::ModalAnalysis(p), "carbody bounce") / closed, 1.0, 0.01);
+  EXPECT_NEAR(Frequency(vtsdm::ModalAnalysis(vtsdm::AssembledVehicle(p)), "carbody bounce") / closed, 1.0, 0.01);
 }
 
 TEST(ParameterFiles, FleetEnvelopeIsTheStricterVehiclePerSpeed) {

@@ -16,7 +16,8 @@
 #include "trackwave/io/reader.hpp"
 #include "trackwave/response/frf_engine.hpp"
 #include "trackwave/response/input.hpp"
-#include "trackwave/vtsdm/dynamics.hpp"
+#include "trackwave/vtsdm/frequency_response.hpp"
+#include "trackwave/vtsdm/simulation.hpp"
 #include "trackwave/vtsdm/response_model.hpp"
 
 namespace trackwave::response {
@@ -47,7 +48,7 @@ double Correlation(const std::vector<double>& a, const std::vector<double>& b, s
 }
 
 TEST(ResponseEngines, ModalTransferEqualsDirectSolve) {
-  const vtsdm::LinearisedVehicle lv(Crh380(), units::KmhToMs(350));
+  const vtsdm::LinearisedVehicle lv(vtsdm::AssembledVehicle(Crh380()), units::KmhToMs(350));
   constexpr int kCells = vtsdm::kResponseOutputs * vtsdm::kResponseInputs;
   std::vector<std::vector<Complex>> modal, direct;
   std::vector<double> scale(vtsdm::kResponseOutputs, 0.0);  // each output's peak over frequency
@@ -74,15 +75,15 @@ TEST(ResponseEngines, ModalTransferEqualsDirectSolve) {
 TEST(ResponseEngines, TransferMatchesSteadyStateFrequencyResponse) {
   const auto veh = Crh380();
   const double v = units::KmhToMs(350);
-  const vtsdm::LinearisedVehicle lv(veh, v);
+  const vtsdm::LinearisedVehicle lv(vtsdm::AssembledVehicle(veh), v);
   std::vector<Complex> t(vtsdm::kResponseOutputs * vtsdm::kResponseInputs);
   for (double lambda : {20.0, 60.0, 110.0, 180.0}) {
     lv.Transfer(1 / lambda, t.data());
     // Both rails alike: the sum of the left and right columns.
     const double z = std::abs(t[vtsdm::kOutAccZ * 3 + 0] + t[vtsdm::kOutAccZ * 3 + 1]);
-    EXPECT_NEAR(z / vtsdm::VerticalAccelerationPerAmplitude(veh, v, lambda), 1.0, 1e-9) << lambda;
+    EXPECT_NEAR(z / vtsdm::VerticalAccelerationPerAmplitude(vtsdm::AssembledVehicle(veh), v, lambda), 1.0, 1e-9) << lambda;
     const double y = std::abs(t[vtsdm::kOutAccY * 3 + 2]);
-    EXPECT_NEAR(y / vtsdm::LateralAccelerationPerAmplitude(veh, v, lambda), 1.0, 1e-9) << lambda;
+    EXPECT_NEAR(y / vtsdm::LateralAccelerationPerAmplitude(vtsdm::AssembledVehicle(veh), v, lambda), 1.0, 1e-9) << lambda;
   }
 }
 
@@ -91,11 +92,11 @@ TEST(ResponseEngines, TransferMatchesSteadyStateFrequencyResponse) {
 void ExpectEnginesAgree(const vtsdm::RailInput& in, double speed_kmh, bool flexible) {
   const auto veh = Crh380();
   const double v = units::KmhToMs(speed_kmh);
-  const auto frf = ApplyFrf(vtsdm::LinearisedVehicle(veh, v), in);
+  const auto frf = ApplyFrf(vtsdm::LinearisedVehicle(vtsdm::AssembledVehicle(veh), v), in);
   vtsdm::SimulationOptions o;
   o.speed_ms = v;
   o.flexible_track = flexible;
-  const auto time = vtsdm::SimulateTrackInput(veh, in, o);
+  const auto time = vtsdm::SimulateTrackInput(vtsdm::AssembledVehicle(veh), in, o);
   ASSERT_EQ(time.status, vtsdm::RunStatus::kOk) << time.message;
   const std::size_t per = static_cast<std::size_t>(200 / in.spacing_m);
   const std::size_t i0 = per, i1 = in.size() - per;
@@ -155,7 +156,7 @@ TEST(ResponseEngines, SmoothLongWaveProfileGivesSmallUnloadingOnTheFlexibleTrack
   vtsdm::SimulationOptions o;
   o.speed_ms = units::KmhToMs(300);
   o.flexible_track = true;
-  const auto r = vtsdm::SimulateTrackInput(Crh380(), prepared.segments[0].input, o);
+  const auto r = vtsdm::SimulateTrackInput(vtsdm::AssembledVehicle(Crh380()), prepared.segments[0].input, o);
   EXPECT_EQ(r.status, vtsdm::RunStatus::kOk) << r.message;
   const std::size_t n = r.unloading_ratio.size();
   const double unloading = MaxAbs(r.unloading_ratio, 0, n);
@@ -175,9 +176,9 @@ TEST(ResponseEngines, SlowRunReproducesTheStaticRailDeflection) {
   vtsdm::SimulationOptions o;
   o.speed_ms = units::KmhToMs(20);
   o.flexible_track = true;
-  const auto r = vtsdm::SimulateTrackInput(veh, in, o);
+  const auto r = vtsdm::SimulateTrackInput(vtsdm::AssembledVehicle(veh), in, o);
   ASSERT_EQ(r.status, vtsdm::RunStatus::kOk);
-  const double p0 = vtsdm::LinearisedVehicle(veh, o.speed_ms).static_wheel_load_n();
+  const double p0 = vtsdm::LinearisedVehicle(vtsdm::AssembledVehicle(veh), o.speed_ms).static_wheel_load_n();
   const double over_fastener = vtsdm::StaticRailDeflection(o.track, p0, 0.0);
   const double mid_span = vtsdm::StaticRailDeflection(o.track, p0, 0.5 * o.track.fastener_spacing_m);
   const auto [lo, hi] = std::minmax_element(r.rail_deflection_m.begin() + 40, r.rail_deflection_m.end());
@@ -193,9 +194,9 @@ TEST(ResponseEngines, FlexibleAndRigidTrackDifferWhereTheyMust) {
   const auto& in = prepared.segments[0].input;
   vtsdm::SimulationOptions o;
   o.speed_ms = units::KmhToMs(350);
-  const auto rigid = vtsdm::SimulateTrackInput(Crh380(), in, o);
+  const auto rigid = vtsdm::SimulateTrackInput(vtsdm::AssembledVehicle(Crh380()), in, o);
   o.flexible_track = true;
-  const auto flexible = vtsdm::SimulateTrackInput(Crh380(), in, o);
+  const auto flexible = vtsdm::SimulateTrackInput(vtsdm::AssembledVehicle(Crh380()), in, o);
   const std::size_t n = in.size();
   EXPECT_EQ(MaxAbs(rigid.rail_deflection_m, 0, n), 0.0);
   EXPECT_GT(MaxAbs(flexible.rail_deflection_m, 0, n), 0.4e-3);  // about 0.6 mm under a 70 kN wheel
@@ -225,7 +226,7 @@ TEST(ResponseInput, AgainstTheChainageTheRailsSwapAndTheAlignmentTurns) {
 
 TEST(ResponseEngines, OverlapSaveMatchesOneTransform) {
   const auto in = GeneratedTrack(12000, 0.25, 7);  // longer than 3 memories: blocks of 8192 points
-  const vtsdm::LinearisedVehicle lv(Crh380(), units::KmhToMs(350));
+  const vtsdm::LinearisedVehicle lv(vtsdm::AssembledVehicle(Crh380()), units::KmhToMs(350));
   const auto one = ApplyFrf(lv, in, 1 << 20), blocks = ApplyFrf(lv, in, 8192);
   const auto ref = ApplyFrf(lv, in, 1 << 22, 1e-9);  // a memory of minutes: the exact linear convolution
   const double scale = MaxAbs(ref.acc_z[0], 0, in.size());

@@ -14,7 +14,7 @@
 #include "trackwave/core/units.hpp"
 #include "trackwave/dsp/spectra.hpp"
 #include "trackwave/vtsdm/contact.hpp"
-#include "trackwave/vtsdm/dynamics.hpp"
+#include "trackwave/vtsdm/simulation.hpp"
 #include "trackwave/vtsdm/response_model.hpp"
 #include "trackwave/vtsdm/track.hpp"
 
@@ -31,7 +31,7 @@ struct WheelOnTrack {
   vtsdm::TrackParameters track;
   double mass_kg, kh, p0;
   explicit WheelOnTrack(const vtsdm::VehicleParameters& v) {
-    const vtsdm::LinearisedVehicle lv(v, units::KmhToMs(kSpeedKmh));
+    const vtsdm::LinearisedVehicle lv(vtsdm::AssembledVehicle(v), units::KmhToMs(kSpeedKmh));
     p0 = lv.static_wheel_load_n();
     kh = vtsdm::HertzStiffnessAt(p0, v.HertzConstant());
     mass_kg = 0.5 * v.wheelset.mass_kg;
@@ -75,7 +75,7 @@ TEST(FlexibleTrack, P2ResonanceMatchesTheWheelOnTheTrackReceptance) {
   vtsdm::SimulationOptions o;
   o.speed_ms = v;
   o.flexible_track = true;
-  const auto r = vtsdm::SimulateTrackInput(veh, in, o);
+  const auto r = vtsdm::SimulateTrackInput(vtsdm::AssembledVehicle(veh), in, o);
   ASSERT_EQ(r.status, vtsdm::RunStatus::kOk) << r.message;
   // Over the last 100 m: the largest unloading is the dynamic load's amplitude (plus the
   // fastener-passing ripple of about 0.02 P0, test below) over P0.
@@ -97,7 +97,7 @@ TEST(FlexibleTrack, UnloadingOnTbt3352IsIndependentOfTimeStepAndRailElements) {
     o.flexible_track = true;
     o.newmark.dt_s = dt_s;
     o.track.rail_elements_per_span = elements;
-    const auto r = vtsdm::SimulateTrackInput(veh, in, o);
+    const auto r = vtsdm::SimulateTrackInput(vtsdm::AssembledVehicle(veh), in, o);
     EXPECT_EQ(r.status, vtsdm::RunStatus::kOk) << r.message;
     double max = 0, sq = 0;
     for (std::size_t k = i0; k < i1; ++k) {
@@ -147,7 +147,7 @@ TEST(FlexibleTrack, SmallTimeStepsConvergeAndAgree) {
     o.speed_ms = units::KmhToMs(kSpeedKmh);
     o.flexible_track = flexible;
     o.newmark.dt_s = dt_s;
-    const auto r = vtsdm::SimulateTrackInput(veh, in, o);
+    const auto r = vtsdm::SimulateTrackInput(vtsdm::AssembledVehicle(veh), in, o);
     EXPECT_EQ(r.status, vtsdm::RunStatus::kOk) << (flexible ? "flexible" : "rigid") << " track, dt " << dt_s << " s: " << r.message;
     EXPECT_EQ(r.not_converged_steps, 0);
     return *std::max_element(r.acc_z[0].begin(), r.acc_z[0].end(), [](double a, double b) { return std::abs(a) < std::abs(b); });

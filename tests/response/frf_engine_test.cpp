@@ -38,7 +38,7 @@ double RelativeError(const std::vector<double>& got, const std::vector<double>& 
 void ExpectMatchesDirect(double spacing_m, double speed_kmh, std::size_t block_size) {
   SCOPED_TRACE(::testing::Message() << spacing_m << " m, " << speed_kmh << " km/h, blocks of " << block_size);
   const auto in = testing::GeneratedTrack(12000, spacing_m, 3352);
-  const vtsdm::LinearisedVehicle lv(vtsdm::testing::Crh380(), units::KmhToMs(speed_kmh));
+  const vtsdm::LinearisedVehicle lv(vtsdm::AssembledVehicle(vtsdm::testing::Crh380()), units::KmhToMs(speed_kmh));
   ASSERT_FALSE(lv.ModesSlowerThan(kFrfRecursiveDecayPerS).empty());  // the recursion is exercised
   const auto fast = ApplyFrf(lv, in, block_size);
   const auto ref = ApplyFrfDirect(lv, in, 1e-9);  // every mode's memory down to 1e-9
@@ -92,7 +92,7 @@ TEST(FrfEngine, BothBandsInOnePassEqualTwoPasses) {
   const Case cases[] = {{"line_a_up.csv", nullptr, TravelDirection::kDecreasing, 8192},
                         {"line_a_up_20261218.csv", nullptr, {}, kFrfBlockSize},
                         {"line_a_down_cn_gbk.csv", "cn-inspection-gbk", {}, kFrfBlockSize}};
-  const vtsdm::LinearisedVehicle lv(vtsdm::testing::Crh380(), units::KmhToMs(350));
+  const vtsdm::LinearisedVehicle lv(vtsdm::AssembledVehicle(vtsdm::testing::Crh380()), units::KmhToMs(350));
   int segments = 0, bridged = 0;
   for (const auto& c : cases) {
     const TrackRecord record = io::ReadRecordFile(dir + c.file, c.profile ? io::BuiltinProfileByName(c.profile)
@@ -138,7 +138,7 @@ TEST(FrfEngine, TablesKeptBetweenSegmentsGiveTheSameBits) {
       io::ReadRecordFile(std::string(TRACKWAVE_SOURCE_DIR) + "/sample_data/line_a_up.csv", io::CanonicalProfile());
   const PreparedInput prepared = PrepareInput(record, InputOptions{});
   ASSERT_GE(prepared.segments.size(), 2u);
-  const vtsdm::LinearisedVehicle lv(vtsdm::testing::Crh380(), units::KmhToMs(350));
+  const vtsdm::LinearisedVehicle lv(vtsdm::AssembledVehicle(vtsdm::testing::Crh380()), units::KmhToMs(350));
   FrfTableCache tables;
   std::size_t made = 0;
   for (int round = 0; round < 2; ++round) {
@@ -159,7 +159,7 @@ TEST(FrfEngine, TablesKeptBetweenSegmentsGiveTheSameBits) {
 
 TEST(FrfEngine, BothBandsNeedTheSameGrid) {
   const auto in = testing::GeneratedTrack(3000, 0.25, 3352);
-  const vtsdm::LinearisedVehicle lv(vtsdm::testing::Crh380(), units::KmhToMs(350));
+  const vtsdm::LinearisedVehicle lv(vtsdm::AssembledVehicle(vtsdm::testing::Crh380()), units::KmhToMs(350));
   auto shorter = in;
   for (auto* x : {&shorter.left_m, &shorter.right_m, &shorter.lateral_m}) x->pop_back();
   auto vertical_only = in;

@@ -10,7 +10,7 @@
 #include "sample_vehicle.hpp"
 #include "trackwave/core/units.hpp"
 #include "trackwave/vtsdm/contact.hpp"
-#include "trackwave/vtsdm/dynamics.hpp"
+#include "trackwave/vtsdm/simulation.hpp"
 #include "trackwave/vtsdm/response_model.hpp"
 
 namespace trackwave::response {
@@ -108,7 +108,7 @@ TEST(WheelLift, ADipTheWheelsCannotFollowIsReportedAsLiftNotAsQOverPOfZero) {
     // vehicle; the loads agree to 0.1 P0 (the bogie's motion, the other wheelsets and the
     // spline between the 0.05 m samples, which rounds the dip's curvature step: seen 0.02 P0).
     const auto oracle = OneWheelOverDip(veh, 6e-3, o.speed_ms);
-    const auto r = vtsdm::SimulateTrackInput(veh, Dip(6e-3), o);
+    const auto r = vtsdm::SimulateTrackInput(vtsdm::AssembledVehicle(veh), Dip(6e-3), o);
     ASSERT_EQ(r.status, vtsdm::RunStatus::kOk) << r.message;
     ASSERT_GT(oracle.p_min_n, 0.3 * p0);
     EXPECT_EQ(LiftOf(r, 0.05).total_s, 0);
@@ -121,7 +121,7 @@ TEST(WheelLift, ADipTheWheelsCannotFollowIsReportedAsLiftNotAsQOverPOfZero) {
     // for between 1 and 4 times that (the two wheelsets of a bogie, 26 ms apart, overlap; the
     // bogie frame, pulled down after its wheelsets, shortens a lift): seen 54 ms, 1.7 times.
     const auto oracle = OneWheelOverDip(veh, 16e-3, o.speed_ms);
-    const auto r = vtsdm::SimulateTrackInput(veh, Dip(16e-3), o);
+    const auto r = vtsdm::SimulateTrackInput(vtsdm::AssembledVehicle(veh), Dip(16e-3), o);
     ASSERT_EQ(r.status, vtsdm::RunStatus::kOk) << r.message;
     ASSERT_GT(oracle.lift_s, 0.02);
     const Lift l = LiftOf(r, 0.05);
@@ -139,7 +139,7 @@ TEST(WheelLift, ADipTheWheelsCannotFollowIsReportedAsLiftNotAsQOverPOfZero) {
     // wheels lift, and the fasteners' damping ends it before the last wheelset (10 m behind the
     // centre) is 5 m past the dip: seen 79 ms, carbody centre from 90.6 to 115.6 m.
     o.flexible_track = true;
-    const auto r = vtsdm::SimulateTrackInput(veh, Dip(20e-3), o);
+    const auto r = vtsdm::SimulateTrackInput(vtsdm::AssembledVehicle(veh), Dip(20e-3), o);
     ASSERT_EQ(r.status, vtsdm::RunStatus::kOk) << r.message;
     const Lift l = LiftOf(r, 0.05);
     EXPECT_EQ(*std::min_element(r.min_wheel_load_n.begin(), r.min_wheel_load_n.end()), 0);

@@ -8,8 +8,9 @@
 #include "sample_vehicle.hpp"
 #include "trackwave/core/error.hpp"
 #include "trackwave/core/units.hpp"
-#include "trackwave/io/reader.hpp"
-#include "trackwave/vtsdm/dynamics.hpp"
+#include "trackwave/io/file_bytes.hpp"
+#include "trackwave/vtsdm/frequency_response.hpp"
+#include "trackwave/vtsdm/simulation.hpp"
 #include "trackwave/vtsdm/track.hpp"
 
 namespace trackwave::vtsdm {
@@ -76,7 +77,7 @@ TEST(BallastedTrack, LevelTrackStaysQuietAcrossWindowShifts) {
   so.flexible_track = true;
   so.track = TrackParameters::BallastedZhai();
   so.record_every_s = 1.0;
-  const auto r = SimulateSine(testing::Crh380(), SineExcitation{100.0, 0.0, 4, 0.0}, so);
+  const auto r = SimulateSine(AssembledVehicle(testing::Crh380()), SineExcitation{100.0, 0.0, 4, 0.0}, so);
   EXPECT_EQ(r.status, vtsdm::RunStatus::kOk) << r.message;
   EXPECT_GT(r.window_shifts, 50);
   EXPECT_LT(r.max_carbody_acc_ms2, 1e-3);
@@ -111,16 +112,16 @@ TEST(BallastedTrack, FrequencyResponseOnTheTrackAgreesWithTheTimeDomain) {
   const auto v = testing::Crh380();
   const double speed = units::KmhToMs(350), lambda = 110;
   const double f = units::ExcitationFrequencyHz(speed, lambda);
-  const double rigid = VerticalAccelerationPerAmplitude(v, speed, lambda);
-  const double slab = VerticalAccelerationPerAmplitude(v, speed, lambda, {}, RailReceptance(TrackParameters{}, f));
+  const double rigid = VerticalAccelerationPerAmplitude(AssembledVehicle(v), speed, lambda);
+  const double slab = VerticalAccelerationPerAmplitude(AssembledVehicle(v), speed, lambda, {}, RailReceptance(TrackParameters{}, f));
   const double ballast =
-      VerticalAccelerationPerAmplitude(v, speed, lambda, {}, RailReceptance(TrackParameters::BallastedZhai(), f));
+      VerticalAccelerationPerAmplitude(AssembledVehicle(v), speed, lambda, {}, RailReceptance(TrackParameters::BallastedZhai(), f));
   SimulationOptions so;
   so.speed_ms = speed;
   so.record_every_s = 1.0;
-  const double td_rigid = SimulateSine(v, SineExcitation{lambda, 1e-3, 10, 0.0}, so).max_carbody_acc_ms2;
+  const double td_rigid = SimulateSine(AssembledVehicle(v), SineExcitation{lambda, 1e-3, 10, 0.0}, so).max_carbody_acc_ms2;
   so.flexible_track = true;
-  const double td_slab = SimulateSine(v, SineExcitation{lambda, 1e-3, 10, 0.0}, so).max_carbody_acc_ms2;
+  const double td_slab = SimulateSine(AssembledVehicle(v), SineExcitation{lambda, 1e-3, 10, 0.0}, so).max_carbody_acc_ms2;
   EXPECT_GT(slab / rigid, 1.0);
   EXPECT_NEAR(slab / rigid, td_slab / td_rigid, 0.005);
   // The more compliant ballasted track adds a little more.

@@ -10,7 +10,8 @@
 #include "trackwave/core/error.hpp"
 #include "trackwave/core/units.hpp"
 #include "trackwave/vtsdm/contact.hpp"
-#include "trackwave/vtsdm/dynamics.hpp"
+#include "trackwave/vtsdm/frequency_response.hpp"
+#include "trackwave/vtsdm/simulation.hpp"
 
 namespace trackwave::vtsdm {
 namespace {
@@ -62,9 +63,9 @@ TEST(Lateral, YawDampersKeepTheVehicleStableAt350) {
   // hunts (a positive real part): a check of the creep forces' signs and of the steering they
   // give (a wrong sign would make the undamped vehicle stable or the damped one unstable).
   auto p = Crh380();
-  EXPECT_LT(LateralStabilityMargin(p, units::KmhToMs(350)), 0.0);
+  EXPECT_LT(LateralStabilityMargin(AssembledVehicle(p), units::KmhToMs(350)), 0.0);
   p.yaw_damper_ns_per_m = 0;
-  EXPECT_GT(LateralStabilityMargin(p, units::KmhToMs(350)), 0.1);
+  EXPECT_GT(LateralStabilityMargin(AssembledVehicle(p), units::KmhToMs(350)), 0.1);
 }
 
 TEST(Lateral, TimeDomainSteadyStateEqualsFrequencyResponse) {
@@ -75,9 +76,9 @@ TEST(Lateral, TimeDomainSteadyStateEqualsFrequencyResponse) {
   so.speed_ms = units::KmhToMs(350);
   so.record_every_s = 1.0;
   SineExcitation s{150.0, 2e-3, 40, 0.0, Direction::kLateral};
-  const auto r = SimulateSine(p, s, so);
+  const auto r = SimulateSine(AssembledVehicle(p), s, so);
   ASSERT_EQ(r.status, vtsdm::RunStatus::kOk) << r.message;
-  EXPECT_NEAR(r.max_carbody_acc_ms2 / (2e-3 * LateralAccelerationPerAmplitude(p, so.speed_ms, 150.0)), 1.0, 0.05);
+  EXPECT_NEAR(r.max_carbody_acc_ms2 / (2e-3 * LateralAccelerationPerAmplitude(AssembledVehicle(p), so.speed_ms, 150.0)), 1.0, 0.05);
 }
 
 }  // namespace

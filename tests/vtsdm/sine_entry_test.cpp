@@ -6,7 +6,7 @@
 #include <algorithm>
 
 #include "sample_vehicle.hpp"
-#include "trackwave/vtsdm/dynamics.hpp"
+#include "trackwave/vtsdm/simulation.hpp"
 
 namespace trackwave::vtsdm {
 namespace {
@@ -26,7 +26,7 @@ Maxima RunSine(Direction direction, double wavelength_m) {
   SimulationOptions o;
   o.speed_ms = 350 / 3.6;
   o.record_every_s = o.newmark.dt_s;  // every step, as the summary's maxima
-  const SimulationResult r = SimulateSine(Crh380(), sine, o);
+  const SimulationResult r = SimulateSine(AssembledVehicle(Crh380()), sine, o);
   EXPECT_EQ(r.status, vtsdm::RunStatus::kOk);
   Maxima m;
   m.whole_unloading = r.max_unloading_ratio;

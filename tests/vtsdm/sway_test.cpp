@@ -13,7 +13,7 @@
 
 #include "sample_vehicle.hpp"
 #include "trackwave/core/units.hpp"
-#include "trackwave/vtsdm/dynamics.hpp"
+#include "trackwave/vtsdm/modal.hpp"
 #include "trackwave/vtsdm/response_model.hpp"
 
 namespace trackwave::vtsdm {
@@ -111,7 +111,7 @@ TEST(CarbodySway, ModalMatchesTheHandAssembledModel) {
   for (double lateral_damping : {30e3, 60e3}) {
     auto p = Crh380();
     p.secondary.lateral_damping_ns_per_m = lateral_damping;
-    const auto modes = ModalAnalysis(p);
+    const auto modes = ModalAnalysis(AssembledVehicle(p));
     const auto ref = SwayModes(Build(p));
     const Mode& lower = Find(modes, "carbody lower sway");
     const Mode& upper = Find(modes, "carbody upper sway");
@@ -133,7 +133,7 @@ TEST(CarbodySway, LowerSwayIsLightlyDampedByTheseParameters) {
   // same slow pole: the 0.31 Hz mode is carbody sway, not a creep or kinematic mode. Frequency
   // within 1 %, decay within 5 % (the creep-held wheelsets move a little).
   for (double kmh : {250.0, 350.0}) {
-    const LinearisedVehicle lin(p, kmh / 3.6);
+    const LinearisedVehicle lin(AssembledVehicle(p), kmh / 3.6);
     int found = 0;
     for (const auto& mode : lin.ModesSlowerThan(0.1)) {
       const double f = std::abs(mode.lambda) / (2 * units::kPi);

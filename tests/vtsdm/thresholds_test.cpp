@@ -9,7 +9,8 @@
 #include "sample_vehicle.hpp"
 #include "trackwave/core/error.hpp"
 #include "trackwave/core/units.hpp"
-#include "trackwave/vtsdm/dynamics.hpp"
+#include "trackwave/vtsdm/frequency_response.hpp"
+#include "trackwave/vtsdm/simulation.hpp"
 #include "trackwave/vtsdm/thresholds.hpp"
 
 namespace trackwave::vtsdm {
@@ -50,7 +51,7 @@ TEST(Thresholds, RefinedSensitiveWavelengthIsTheSteadyPeak) {
   for (const auto& row : t.rows) {
     double best = 0, best_l = 0;
     for (double l = row.sensitive_wavelength_m - 10; l <= row.sensitive_wavelength_m + 10; l += 0.05) {
-      const double a = VerticalAccelerationPerAmplitude(vehicle, row.speed_ms, l);
+      const double a = VerticalAccelerationPerAmplitude(AssembledVehicle(vehicle), row.speed_ms, l);
       if (a > best) best = a, best_l = l;
     }
     EXPECT_NEAR(row.sensitive_wavelength_continuous_m, best_l, 0.1) << units::MsToKmh(row.speed_ms);
@@ -78,7 +79,7 @@ TEST(Thresholds, RefinedSensitiveWavelengthIsTheProtocolsPeak) {
   so.on_sample = [](const SimulationSample&) {};
   std::vector<std::pair<double, double>> scan;
   for (double l = refined - 2; l <= refined + 2 + 1e-9; l += 0.25)
-    scan.emplace_back(l, SimulateSine(vehicle, SineExcitation{l, o.sweep_amplitude_m, o.waves}, so).max_carbody_acc_ms2);
+    scan.emplace_back(l, SimulateSine(AssembledVehicle(vehicle), SineExcitation{l, o.sweep_amplitude_m, o.waves}, so).max_carbody_acc_ms2);
   std::size_t k = 1;
   for (std::size_t i = 1; i + 1 < scan.size(); ++i)
     if (scan[i].second > scan[k].second) k = i;
@@ -220,7 +221,7 @@ TEST(Thresholds, RunsThatLeaveTheModelAreNotUsed) {
     SimulationOptions so = o.simulation;
     so.speed_ms = p.speed_ms;
     so.record_every_s = 1.0;
-    const auto r = SimulateSine(vehicle, SineExcitation{p.wavelength_m, o.sweep_amplitude_m, o.waves, 0.0, o.direction}, so);
+    const auto r = SimulateSine(AssembledVehicle(vehicle), SineExcitation{p.wavelength_m, o.sweep_amplitude_m, o.waves, 0.0, o.direction}, so);
     const bool inside = r.max_wheelset_lateral_m < 0.6 * vehicle.flange_clearance_m;
     const bool outside = r.max_wheelset_lateral_m > 1.2 * vehicle.flange_clearance_m;
     ASSERT_TRUE(inside || outside) << p.wavelength_m << " m: " << r.max_wheelset_lateral_m
@@ -306,7 +307,7 @@ TEST(Thresholds, AHuntingVehicleLeavesTheModelWhateverNewtonDoes) {
   so.speed_ms = units::KmhToMs(350);
   so.record_every_s = 1.0;
   for (double wavelength : {80.0, 160.0}) {
-    const auto r = SimulateSine(vehicle, SineExcitation{wavelength, 2e-3, 4, 0.0, Direction::kLateral}, so);
+    const auto r = SimulateSine(AssembledVehicle(vehicle), SineExcitation{wavelength, 2e-3, 4, 0.0, Direction::kLateral}, so);
     EXPECT_EQ(r.status, vtsdm::RunStatus::kOutsideModel) << wavelength << " m: " << r.message;
     EXPECT_NE(r.message.find("beyond the flange clearance of 9.0 mm"), std::string::npos) << r.message;
     EXPECT_NE(r.message.find("the model has no flange contact"), std::string::npos) << r.message;
@@ -337,7 +338,7 @@ TEST(Thresholds, TheDefaultTableIsConservativeByTheModelsOwnTimeDomainRun) {
   so.speed_ms = o.speeds_ms[0];
   so.record_every_s = 1.0;
   so.on_sample = [](const SimulationSample&) {};
-  const auto run = SimulateSine(vehicle, SineExcitation{row.sensitive_wavelength_m, row.management_amplitude_rounded_m, o.waves}, so);
+  const auto run = SimulateSine(AssembledVehicle(vehicle), SineExcitation{row.sensitive_wavelength_m, row.management_amplitude_rounded_m, o.waves}, so);
   ASSERT_EQ(run.status, RunStatus::kOk) << run.message;
   EXPECT_LE(run.max_carbody_acc_ms2, o.allowable_acc_ms2);
   // The grid's amplitude is more than 5 % larger: both are given, and one line says why.
@@ -347,7 +348,7 @@ TEST(Thresholds, TheDefaultTableIsConservativeByTheModelsOwnTimeDomainRun) {
   EXPECT_NE(std::find(t.warnings.begin(), t.warnings.end(), row.search_difference), t.warnings.end());
   // The grid's 3.56 mm there would let the same run exceed [a]: what the continuous search is for.
   const auto grid_run =
-      SimulateSine(vehicle, SineExcitation{row.sensitive_wavelength_m, row.management_amplitude_grid_m, o.waves}, so);
+      SimulateSine(AssembledVehicle(vehicle), SineExcitation{row.sensitive_wavelength_m, row.management_amplitude_grid_m, o.waves}, so);
   EXPECT_GT(grid_run.max_carbody_acc_ms2, 1.1 * o.allowable_acc_ms2);
 }
 

@@ -9,7 +9,7 @@
 #include "sample_vehicle.hpp"
 #include "trackwave/core/error.hpp"
 #include "trackwave/core/units.hpp"
-#include "trackwave/vtsdm/dynamics.hpp"
+#include "trackwave/vtsdm/simulation.hpp"
 #include "trackwave/vtsdm/track.hpp"
 
 namespace trackwave::vtsdm {
@@ -25,7 +25,7 @@ double SineAmax(bool flexible, const TrackParameters& track, double lambda = 110
   so.flexible_track = flexible;
   so.track = track;
   so.record_every_s = 1.0;
-  const auto r = SimulateSine(Crh380(), SineExcitation{lambda, 2e-3, waves, 0.0}, so);
+  const auto r = SimulateSine(AssembledVehicle(Crh380()), SineExcitation{lambda, 2e-3, waves, 0.0}, so);
   EXPECT_EQ(r.status, vtsdm::RunStatus::kOk) << r.message;
   return r.max_carbody_acc_ms2;
 }
@@ -73,9 +73,9 @@ TEST(Track, LateralFlexibilityChangesLongWaveResponseOnlySlightly) {
   so.speed_ms = units::KmhToMs(350);
   so.record_every_s = 1.0;
   SineExcitation s{150.0, 2e-3, 10, 0.0, Direction::kLateral};
-  const double rigid = SimulateSine(Crh380(), s, so).max_carbody_acc_ms2;
+  const double rigid = SimulateSine(AssembledVehicle(Crh380()), s, so).max_carbody_acc_ms2;
   so.flexible_track = true;
-  const auto r = SimulateSine(Crh380(), s, so);
+  const auto r = SimulateSine(AssembledVehicle(Crh380()), s, so);
   ASSERT_EQ(r.status, vtsdm::RunStatus::kOk) << r.message;
   EXPECT_NEAR(r.max_carbody_acc_ms2 / rigid, 1.0, 0.01);
 }
@@ -109,7 +109,7 @@ TEST(Track, LevelTrackStaysQuietAcrossWindowShifts) {
   so.speed_ms = units::KmhToMs(350);
   so.flexible_track = true;
   so.record_every_s = 1e-3;
-  const auto r = SimulateSine(Crh380(), SineExcitation{200.0, 0.0, 4, 0.0}, so);
+  const auto r = SimulateSine(AssembledVehicle(Crh380()), SineExcitation{200.0, 0.0, 4, 0.0}, so);
   EXPECT_EQ(r.status, vtsdm::RunStatus::kOk);
   EXPECT_GT(r.window_shifts, 100);
   EXPECT_LT(r.max_carbody_acc_ms2, 1e-3);
@@ -127,18 +127,18 @@ TEST(Track, PreparedTrackGivesTheSameRunAndRefusesAnotherTrack) {
   o.flexible_track = true;
   o.record_every_s = 1.0;
   const SineExcitation sine{110, 2e-3, 4, 0.0};
-  const auto own = SimulateSine(Crh380(), sine, o);
+  const auto own = SimulateSine(AssembledVehicle(Crh380()), sine, o);
   o.prepared_track = PrepareTrack(o.track, o.newmark);
-  const auto shared = SimulateSine(Crh380(), sine, o);
+  const auto shared = SimulateSine(AssembledVehicle(Crh380()), sine, o);
   ASSERT_EQ(own.status, vtsdm::RunStatus::kOk);
   EXPECT_EQ(shared.max_carbody_acc_ms2, own.max_carbody_acc_ms2);
   EXPECT_EQ(shared.min_wheel_load_n, own.min_wheel_load_n);
   EXPECT_EQ(shared.max_rail_deflection_m, own.max_rail_deflection_m);
   o.track.fastener_stiffness_n_per_m *= 2;
-  EXPECT_THROW(SimulateSine(Crh380(), sine, o), ConfigError);
+  EXPECT_THROW(SimulateSine(AssembledVehicle(Crh380()), sine, o), ConfigError);
   o.track = TrackParameters{};
   o.newmark.dt_s = 0.5e-3;
-  EXPECT_THROW(SimulateSine(Crh380(), sine, o), ConfigError);
+  EXPECT_THROW(SimulateSine(AssembledVehicle(Crh380()), sine, o), ConfigError);
 }
 
 TEST(Track, FileAndValidation) {

@@ -10,7 +10,9 @@
 #include "trackwave/core/error.hpp"
 #include "trackwave/core/units.hpp"
 #include "trackwave/vtsdm/contact.hpp"
-#include "trackwave/vtsdm/dynamics.hpp"
+#include "trackwave/vtsdm/modal.hpp"
+#include "trackwave/vtsdm/frequency_response.hpp"
+#include "trackwave/vtsdm/simulation.hpp"
 #include "trackwave/vtsdm/thresholds.hpp"
 #include "trackwave/vtsdm/vehicle_model.hpp"
 
@@ -56,7 +58,7 @@ TEST(Vehicle, HertzClosedForm) {
 }
 
 TEST(Vehicle, CarbodyBounceIs092HzAsInThePaper) {
-  const auto modes = ModalAnalysis(Crh380());
+  const auto modes = ModalAnalysis(AssembledVehicle(Crh380()));
   // The paper: 0.92 Hz. Tolerance 0.01 Hz (the issue's).
   EXPECT_NEAR(Find(modes, "carbody bounce").frequency_hz, 0.92, 0.01);
   for (const char* label : {"carbody pitch", "carbody lower sway", "carbody upper sway", "carbody yaw"}) Find(modes, label);
@@ -76,12 +78,12 @@ TEST(Vehicle, Table1IsPerSpring) {
   auto p = Crh380();
   p.secondary.vertical_stiffness_n_per_m /= 2;
   p.primary.vertical_stiffness_n_per_m /= 2;
-  EXPECT_NEAR(Find(ModalAnalysis(p), "carbody bounce").frequency_hz, 0.92 / std::sqrt(2.0), 0.01);
+  EXPECT_NEAR(Find(ModalAnalysis(AssembledVehicle(p)), "carbody bounce").frequency_hz, 0.92 / std::sqrt(2.0), 0.01);
 }
 
 TEST(Vehicle, StaticRunStaysStatic) {
   // No irregularity: the vehicle must stay at its static equilibrium (round-off only).
-  EXPECT_LT(StaticRunDrift(Crh380(), units::KmhToMs(350), 2.0), 1e-12);
+  EXPECT_LT(StaticRunDrift(AssembledVehicle(Crh380()), units::KmhToMs(350), 2.0), 1e-12);
 }
 
 TEST(Vehicle, TimeDomainSteadyStateEqualsFrequencyResponse) {
@@ -93,9 +95,9 @@ TEST(Vehicle, TimeDomainSteadyStateEqualsFrequencyResponse) {
   SimulationOptions so;
   so.speed_ms = v;
   so.record_every_s = 1.0;
-  const auto r = SimulateSine(p, SineExcitation{150.0, amp, 40, 0.0}, so);
+  const auto r = SimulateSine(AssembledVehicle(p), SineExcitation{150.0, amp, 40, 0.0}, so);
   ASSERT_EQ(r.status, vtsdm::RunStatus::kOk) << r.message;
-  EXPECT_NEAR(r.max_carbody_acc_ms2 / (amp * VerticalAccelerationPerAmplitude(p, v, 150.0)), 1.0, 0.01);
+  EXPECT_NEAR(r.max_carbody_acc_ms2 / (amp * VerticalAccelerationPerAmplitude(AssembledVehicle(p), v, 150.0)), 1.0, 0.01);
 }
 
 TEST(Vehicle, PaperSensitiveWavelengthsSteady) {
@@ -106,7 +108,7 @@ TEST(Vehicle, PaperSensitiveWavelengthsSteady) {
   for (double kmh : {250.0, 350.0, 500.0}) {
     double best = 0, best_l = 0;
     for (double l = 40; l <= 200; l += 10) {
-      const double a = VerticalAccelerationPerAmplitude(p, units::KmhToMs(kmh), l);
+      const double a = VerticalAccelerationPerAmplitude(AssembledVehicle(p), units::KmhToMs(kmh), l);
       if (a > best) {
         best = a;
         best_l = l;

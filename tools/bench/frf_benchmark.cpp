@@ -34,7 +34,7 @@ void Run(benchmark::State& state, Apply apply) {
   const double v = units::KmhToMs(kSpeedKmh);
   double running_s = 0;
   for (auto _ : state) {
-    const vtsdm::LinearisedVehicle lv(vehicle, v);
+    const vtsdm::LinearisedVehicle lv(vtsdm::AssembledVehicle(vehicle), v);
     const auto r = apply(lv, in);
     benchmark::DoNotOptimize(r.acc_z[0].data());
     benchmark::DoNotOptimize(r.acc_y[0].data());
@@ -91,7 +91,7 @@ BENCHMARK(BM_FrfDirect100km350)->Unit(benchmark::kMillisecond);
 void BM_LinearisedVehicle350(benchmark::State& state) {
   static const auto vehicle = bench::Crh380();
   for (auto _ : state) {
-    const vtsdm::LinearisedVehicle lv(vehicle, units::KmhToMs(kSpeedKmh));
+    const vtsdm::LinearisedVehicle lv(vtsdm::AssembledVehicle(vehicle), units::KmhToMs(kSpeedKmh));
     benchmark::DoNotOptimize(lv.slowest_decay_per_s());
   }
 }

@@ -8,6 +8,7 @@
 
 #include "pipeline.hpp"
 #include "trackwave/dsp/bandpass.hpp"
+#include "trackwave/io/file_bytes.hpp"
 
 namespace {
 std::string g_bytes;

@@ -3,7 +3,7 @@
 #pragma once
 #include <string>
 
-#include "trackwave/io/reader.hpp"
+#include "trackwave/io/file_bytes.hpp"
 #include "trackwave/params/parameter_files.hpp"
 
 namespace bench {

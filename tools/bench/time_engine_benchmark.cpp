@@ -59,7 +59,7 @@ void TimeEngine(benchmark::State& state, bool flexible) {
   so.flexible_track = flexible;
   double simulated = 0;
   for (auto _ : state) {
-    const auto r = vtsdm::SimulateTrackInput(Crh380(), Tbt3352Track(), so);
+    const auto r = vtsdm::SimulateTrackInput(vtsdm::AssembledVehicle(Crh380()), Tbt3352Track(), so);
     if (!vtsdm::Usable(r.status)) state.SkipWithError(r.message.c_str());
     simulated += static_cast<double>(r.steps) * so.newmark.dt_s;
     benchmark::DoNotOptimize(r.acc_z[0].data());

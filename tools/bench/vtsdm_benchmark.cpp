@@ -9,7 +9,8 @@
 #include "trackwave/core/units.hpp"
 #include "trackwave/io/reader.hpp"
 #include "trackwave/params/parameter_files.hpp"
-#include "trackwave/vtsdm/dynamics.hpp"
+#include "trackwave/vtsdm/frequency_response.hpp"
+#include "trackwave/vtsdm/simulation.hpp"
 
 namespace {
 
@@ -23,8 +24,9 @@ void Sine2km(benchmark::State& state, bool flexible) {
   so.flexible_track = flexible;
   so.on_sample = [](const vtsdm::SimulationSample&) {};
   double simulated = 0;
+  const vtsdm::AssembledVehicle vehicle(Crh380());
   for (auto _ : state) {
-    const auto r = vtsdm::SimulateSine(Crh380(), vtsdm::SineExcitation{200.0, 2e-3, 10, 0.0}, so);
+    const auto r = vtsdm::SimulateSine(vehicle, vtsdm::SineExcitation{200.0, 2e-3, 10, 0.0}, so);
     simulated += static_cast<double>(r.steps) * so.newmark.dt_s;
     benchmark::DoNotOptimize(r.max_carbody_acc_ms2);
   }
@@ -39,8 +41,9 @@ void BM_FrequencyResponseSweep(benchmark::State& state) {
   // 3 speeds x 17 wavelengths (40-200 m), as the steady protocol does.
   for (auto _ : state) {
     double sum = 0;
+    const vtsdm::AssembledVehicle vehicle(Crh380());  // once per sweep, as ComputeThresholds does
     for (double kmh : {250.0, 350.0, 500.0})
-      for (double l = 40; l <= 200; l += 10) sum += vtsdm::VerticalAccelerationPerAmplitude(Crh380(), units::KmhToMs(kmh), l);
+      for (double l = 40; l <= 200; l += 10) sum += vtsdm::VerticalAccelerationPerAmplitude(vehicle, units::KmhToMs(kmh), l);
     benchmark::DoNotOptimize(sum);
   }
 }

@@ -95,7 +95,8 @@ IngestOutcome StoreRun(store::Database& db, PreparedRun run);
 /// reads the record on another thread.
 IngestOutcome StorePreparedRun(store::Database& db, const PreparedRun& run);
 
-/// Ingests one file: a duplicate by content hash is recognised before the file is parsed.
+/// Ingests one file, read once: parsed and hashed in one pass. A file whose content hash is
+/// stored is a duplicate (nothing built or added), also when `profile` cannot parse it.
 IngestOutcome IngestFile(store::Database& db, const std::string& path, const io::ReaderProfile& profile,
                          const MetadataOverrides& overrides = {}, const scoring::SpeedSource& line_speed = {},
                          const std::string& reference_spectrum = scoring::AnalysisOptions::kDefaultReferenceSpectrum);

@@ -38,36 +38,15 @@ TrackRecord BuildRecord(RawTable table, const RepairOptions& options);
 /// ParseTable on a file, streamed in 1 MiB chunks (the whole file is never held in memory).
 /// The chunks after the header are read on `threads` threads (0: the machine's cores, at most
 /// 4); the table and the first error are the same for any number. With `sha256`, the file's
-/// hex SHA-256 is computed from the same reads (Sha256File's value).
+/// hex SHA-256 is computed from the same reads (file_bytes.hpp, Sha256File's value).
 RawTable ParseFile(const std::string& path, const ReaderProfile& profile, unsigned threads = 0,
                    std::string* sha256 = nullptr);
-
-/// Hex SHA-256 of a file, streamed.
-std::string Sha256File(const std::string& path);
 
 /// Reads a file from disk and runs ParseFile + BuildRecord.
 TrackRecord ReadRecordFile(const std::string& path, const ReaderProfile& profile);
 
-/// Whole file contents; throws InputError if it cannot be opened.
-std::string ReadFileBytes(const std::string& path);
-
-/// Converts text in `encoding` (utf-8, gbk, gb18030) to UTF-8. Throws InputError on bytes that
-/// are not valid in that encoding, naming their byte offset in the file (`bytes` starting at
-/// file offset `file_offset`).
-std::string DecodeToUtf8(std::string_view bytes, const std::string& encoding, const std::string& origin,
-                         std::size_t file_offset = 0);
-
-/// Refuses bytes that are not text in `encoding`: a NUL byte, a gzip or UTF-16 file, bytes
-/// invalid in UTF-8 (for "utf-8"; DecodeToUtf8 checks the other encodings). Throws InputError
-/// naming the byte offset in the file (`bytes` starting at file offset `file_offset`).
-void CheckText(std::string_view bytes, const std::string& encoding, const std::string& origin,
-               std::size_t file_offset = 0);
-
 /// The fields of one delimited line as the reader splits an export's rows: a delimiter inside
 /// double quotes does not split, and each field is trimmed of spaces and tabs and unquoted.
 std::vector<std::string> SplitDelimitedLine(std::string_view line, char delimiter);
-
-/// Hex SHA-256 of the bytes: the identity of an ingested file.
-std::string Sha256Hex(const std::string& bytes);
 
 }  // namespace trackwave::io

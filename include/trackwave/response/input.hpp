@@ -104,7 +104,7 @@ struct CarbodySettling {
   std::string mode;  ///< the slowest mode's label
   double frequency_hz = 0, damping_ratio = 0;
 };
-CarbodySettling CarbodySettlingTime(const vtsdm::VehicleParameters& vehicle, double tolerance = kSettleTolerance);
+CarbodySettling CarbodySettlingTime(const vtsdm::AssembledVehicle& vehicle, double tolerance = kSettleTolerance);
 
 /// One segment prepared as model input.
 struct PreparedSegment {

@@ -12,7 +12,7 @@
 #include "trackwave/response/input.hpp"
 #include "trackwave/response/section_status.hpp"
 #include "trackwave/scoring/analysis.hpp"
-#include "trackwave/vtsdm/dynamics.hpp"
+#include "trackwave/vtsdm/newmark_options.hpp"
 #include "trackwave/vtsdm/track.hpp"
 #include "trackwave/vtsdm/vehicle.hpp"
 

@@ -11,7 +11,7 @@
 
 #include "trackwave/core/record.hpp"
 #include "trackwave/response/input.hpp"
-#include "trackwave/vtsdm/dynamics.hpp"
+#include "trackwave/vtsdm/simulation.hpp"
 #include "trackwave/vtsdm/response_model.hpp"
 #include "trackwave/vtsdm/run_status.hpp"
 

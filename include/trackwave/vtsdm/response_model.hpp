@@ -19,9 +19,9 @@
 #include <string>
 #include <vector>
 
-#include "trackwave/vtsdm/dynamics.hpp"
+#include "trackwave/vtsdm/assembled_vehicle.hpp"
 #include "trackwave/vtsdm/run_status.hpp"
-#include "trackwave/vtsdm/vehicle.hpp"
+#include "trackwave/vtsdm/simulation.hpp"
 
 namespace trackwave::vtsdm {
 
@@ -81,7 +81,7 @@ struct VehicleMode {
 /// the transfer at any spatial frequency costs a few thousand multiply-adds.
 class LinearisedVehicle {
  public:
-  LinearisedVehicle(const VehicleParameters& vehicle, double speed_ms);
+  LinearisedVehicle(const AssembledVehicle& vehicle, double speed_ms);
   ~LinearisedVehicle();
   LinearisedVehicle(LinearisedVehicle&&) noexcept;
   LinearisedVehicle& operator=(LinearisedVehicle&&) noexcept;
@@ -121,7 +121,7 @@ class LinearisedVehicle {
 /// on level track (the input is zero there). status as SimulationResult's: outside_model
 /// when a wheelset left the flange clearance (or the state stopped being finite), else
 /// not_converged if any step was not.
-ResponseSeries SimulateTrackInput(const VehicleParameters& vehicle, const RailInput& input,
+ResponseSeries SimulateTrackInput(const AssembledVehicle& vehicle, const RailInput& input,
                                   const SimulationOptions& options);
 
 }  // namespace trackwave::vtsdm

@@ -9,7 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "trackwave/vtsdm/dynamics.hpp"
+#include "trackwave/vtsdm/carbody.hpp"
+#include "trackwave/vtsdm/simulation.hpp"
+#include "trackwave/vtsdm/vehicle.hpp"
 #include "trackwave/vtsdm/run_status.hpp"
 
 namespace trackwave::vtsdm {

@@ -1,67 +1,26 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-/// Analyses of the vehicle on the track: modal analysis, frequency response, time-domain
-/// simulation. Plain types in the interface; the matrices stay in src/vtsdm.
+/// Time-domain runs of the full nonlinear vehicle model: a sine excitation from static
+/// equilibrium on level track (SimulateSine; a measured record runs through
+/// response_model.hpp's SimulateTrackInput). Plain types in the interface; the matrices stay in
+/// src/vtsdm.
 ///
-/// Track: rigid rails, or in the time domain the flexible slab track of track.hpp (vertical; the
-/// rails are rigid laterally). Contact: Hertz normal force with loss of contact in the time
-/// domain, linearised at the static load for the frequency response; tangential forces by
-/// Kalker's linear theory with an equivalent conicity (vehicle_model.hpp, LinearCreep). The
-/// modal analysis holds each contact point to the rails by a stiff spring (1e8 N/m) instead,
-/// as at standstill.
+/// Track: rigid rails, or the flexible slab or ballasted track of track.hpp (vertical and
+/// lateral windows). Contact: Hertz normal force with loss of contact; tangential forces by
+/// Kalker's linear theory with an equivalent conicity (vehicle_model.hpp, LinearCreep).
 #include <functional>
 #include <limits>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "trackwave/vtsdm/assembled_vehicle.hpp"
+#include "trackwave/vtsdm/carbody.hpp"
 #include "trackwave/vtsdm/newmark_options.hpp"
 #include "trackwave/vtsdm/run_status.hpp"
 #include "trackwave/vtsdm/track.hpp"
-#include "trackwave/vtsdm/vehicle.hpp"
 
 namespace trackwave::vtsdm {
-
-struct Mode {
-  std::string label;       ///< "carbody bounce", "carbody pitch", "bogie 1 roll", ...
-  double frequency_hz;     ///< undamped natural frequency
-  double damping_ratio;    ///< modal damping phi^T C phi / (2 omega phi^T M phi)
-  std::string dominant_dof;  ///< the degree of freedom with the largest kinetic energy
-  double dominant_energy_fraction;
-};
-
-/// Modes sorted by frequency. Throws ConfigError on invalid parameters.
-std::vector<Mode> ModalAnalysis(const VehicleParameters& vehicle);
-
-enum class Direction { kVertical, kLateral };
-
-/// Where carbody acceleration is taken: x forward from the centre of gravity, z up from it.
-struct CarbodyPoint {
-  std::string name = "centre";
-  double x_m = 0;
-  double y_m = 0;
-  double z_m = 0;
-};
-
-/// Steady-state carbody acceleration amplitude [m/s^2] per metre of irregularity amplitude,
-/// for a sinusoidal longitudinal level of wavelength lambda on both rails at speed v, each
-/// wheelset seeing it with its own delay. Linearised model.
-double VerticalAccelerationPerAmplitude(const VehicleParameters& vehicle, double speed_ms, double wavelength_m,
-                                        const CarbodyPoint& point = {});
-/// The same on a flexible track given by its vertical rail receptance at the excitation
-/// frequency (RailReceptance): each wheel's Hertz spring in series with the track's point
-/// receptance under it (the cross-receptances between wheels, 2.5 m or more apart, neglected).
-double VerticalAccelerationPerAmplitude(const VehicleParameters& vehicle, double speed_ms, double wavelength_m,
-                                        const CarbodyPoint& point, std::complex<double> rail_receptance_m_per_n);
-
-/// The same for a sinusoidal alignment (both rails shifted laterally) and the carbody's
-/// lateral acceleration; creep forces at speed v (Kalker, equivalent conicity).
-double LateralAccelerationPerAmplitude(const VehicleParameters& vehicle, double speed_ms, double wavelength_m,
-                                       const CarbodyPoint& point = {});
-
-/// Largest real part [1/s] of the linearised vehicle's eigenvalues at speed v with creep forces:
-/// negative = stable; positive = hunting (the vehicle is above its critical speed).
-double LateralStabilityMargin(const VehicleParameters& vehicle, double speed_ms);
 
 struct SineExcitation {
   double wavelength_m = 110;
@@ -143,10 +102,10 @@ struct SimulationResult {
 std::shared_ptr<const PreparedTrack> PrepareTrack(const TrackParameters& track, const NewmarkOptions& newmark);
 
 /// Vertical sine on both rails, vehicle starting from static equilibrium on level track.
-SimulationResult SimulateSine(const VehicleParameters& vehicle, const SineExcitation& sine,
+SimulationResult SimulateSine(const AssembledVehicle& vehicle, const SineExcitation& sine,
                               const SimulationOptions& options);
 /// The static equilibrium on level track: returns the largest |q| change a no-excitation run
 /// of `seconds` makes from it (a check that a static run stays static).
-double StaticRunDrift(const VehicleParameters& vehicle, double speed_ms, double seconds);
+double StaticRunDrift(const AssembledVehicle& vehicle, double speed_ms, double seconds);
 
 }  // namespace trackwave::vtsdm
