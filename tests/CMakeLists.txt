@@ -105,3 +105,8 @@ target_compile_definitions(query_commands_test PRIVATE TRACKWAVE_EXE="$<TARGET_F
 trackwave_test(absent_channel_test SOURCES cli/absent_channel_test.cpp LIBS nlohmann_json::nlohmann_json fmt::fmt)
 add_dependencies(absent_channel_test trackwave)
 target_compile_definitions(absent_channel_test PRIVATE TRACKWAVE_EXE="$<TARGET_FILE:trackwave>")
+# The vehicle-track commands: their use cases (app/simulate, app/thresholds, app/model_response)
+# and their option parsing, without the command line's files.
+trackwave_test(vtsdm_app_test SOURCES app/simulate_test.cpp app/thresholds_test.cpp LIBS trackwave::app)
+trackwave_test(vtsdm_parse_test SOURCES cli/vtsdm_parse_test.cpp LIBS trackwave_cli)
+target_include_directories(vtsdm_parse_test PRIVATE ${PROJECT_SOURCE_DIR}/src/cli)

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "trackwave/app/builtin_data.hpp"
+#include "trackwave/app/thresholds.hpp"
 #include "trackwave/app/tables.hpp"
 #include "trackwave/core/error.hpp"
 #include "trackwave/core/units.hpp"
@@ -53,7 +54,7 @@ ModelRow ComputeRow(const vtsdm::VehicleParameters& vehicle, vtsdm::ThresholdOpt
   const auto result = vtsdm::ComputeThresholds(vehicle, options);
   const auto& r = result.rows.at(0);
   ModelRow m;
-  m.row = {speed_ms, r.sensitive_wavelength_m, r.management_amplitude_rounded_m};
+  m.row = TableRow(r, false);
   m.amplitude_m = r.management_amplitude_m;
   m.linear_factor_per_s2 = r.linear_factor_per_s2;
   m.grid_wavelength_m = r.sensitive_wavelength_grid_m;

@@ -90,6 +90,4 @@ vtsdm::Direction ParseDirection(const std::string& direction) {
   throw UsageError(fmt::format("--direction {}: expected vertical or lateral", direction));
 }
 
-double Kmh(double speed_ms) { return std::round(units::MsToKmh(speed_ms) * 1e6) / 1e6; }
-
 }  // namespace trackwave::cli

@@ -31,7 +31,4 @@ TrackChoice ApplyTrack(const std::string& track, vtsdm::SimulationOptions& so);
 
 vtsdm::Direction ParseDirection(const std::string& direction);
 
-/// km/h back from m/s, without the round-off of the round trip (350.00000000000006).
-double Kmh(double speed_ms);
-
 }  // namespace trackwave::cli
