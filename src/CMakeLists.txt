@@ -91,6 +91,6 @@ add_subdirectory(cli)
 
 # An enum put into JSON without its ToString would silently become a number (nlohmann's default):
 # refused in every module that writes JSON, so the printed and stored text forms cannot drift.
-foreach(t trackwave_params trackwave_store trackwave_app trackwave_cli)
+foreach(t trackwave_params trackwave_store trackwave_app trackwave_cli trackwave_cli_present)
   target_compile_definitions(${t} PRIVATE JSON_DISABLE_ENUM_SERIALIZATION=1)
 endforeach()

@@ -105,3 +105,6 @@ target_compile_definitions(query_commands_test PRIVATE TRACKWAVE_EXE="$<TARGET_F
 trackwave_test(absent_channel_test SOURCES cli/absent_channel_test.cpp LIBS nlohmann_json::nlohmann_json fmt::fmt)
 add_dependencies(absent_channel_test trackwave)
 target_compile_definitions(absent_channel_test PRIVATE TRACKWAVE_EXE="$<TARGET_FILE:trackwave>")
+
+# The command line's presentation layer (src/cli/present/): CSV quoting, tables, --format.
+trackwave_test(cli_present_test SOURCES cli/present_test.cpp LIBS trackwave_cli_present)

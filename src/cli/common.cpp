@@ -176,16 +176,4 @@ dsp::FilterResponse ParseFilterResponseOption(const std::string& text) {
   return dsp::ParseFilterResponse(text);
 }
 
-std::string CsvField(const std::string& t) {
-  const bool quote = t.find_first_of(",\"\r\n") != std::string::npos ||
-                     (!t.empty() && (t.front() == ' ' || t.back() == ' ' || t.front() == '\t' || t.back() == '\t'));
-  if (!quote) return t;
-  std::string out = "\"";
-  for (char c : t) {
-    if (c == '"') out += '"';
-    out += c;
-  }
-  return out + "\"";
-}
-
 }  // namespace trackwave::cli

@@ -15,6 +15,8 @@
 #include "trackwave/dsp/bandpass.hpp"
 #include "trackwave/io/profile.hpp"
 #include "trackwave/scoring/analysis.hpp"
+#include "usage_error.hpp"
+#include "present/csv.hpp"
 
 #include <nlohmann/json_fwd.hpp>
 
@@ -28,16 +30,6 @@ class Database;
 namespace trackwave::cli {
 
 namespace po = boost::program_options;
-
-/// A bad command line: exit status 2. Every option is checked before any file is opened, so a
-/// usage error has read and written nothing.
-class UsageError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-/// What --help printed; not an error (exit 0).
-struct HelpShown {};
 
 enum class Verbosity { kQuiet, kNormal, kVerbose };
 
@@ -92,9 +84,7 @@ po::variables_map ParseArgs(const CommandSpec& spec, const std::vector<std::stri
                             po::options_description& options, const po::positional_options_description* positional,
                             Context& ctx);
 
-/// A CSV field (RFC 4180): quoted, with quotes doubled, when it holds a comma, a quote, a line
-/// break or leading/trailing space; as it is otherwise.
-std::string CsvField(const std::string& text);
+using present::CsvField;
 
 /// --filter-response single|squared; UsageError otherwise.
 dsp::FilterResponse ParseFilterResponseOption(const std::string& text);
