@@ -109,4 +109,6 @@ target_compile_definitions(absent_channel_test PRIVATE TRACKWAVE_EXE="$<TARGET_F
 # and their option parsing, without the command line's files.
 trackwave_test(vtsdm_app_test SOURCES app/simulate_test.cpp app/thresholds_test.cpp LIBS trackwave::app)
 trackwave_test(vtsdm_parse_test SOURCES cli/vtsdm_parse_test.cpp LIBS trackwave_cli)
-target_include_directories(vtsdm_parse_test PRIVATE ${PROJECT_SOURCE_DIR}/src/cli)
+
+# The command line's presentation layer (src/cli/present/): CSV quoting, tables, --format.
+trackwave_test(cli_present_test SOURCES cli/present_test.cpp LIBS trackwave_cli_present)
