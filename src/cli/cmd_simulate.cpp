@@ -56,8 +56,8 @@ void AddSimulateOptions(po::options_description& opts) {
       "out", po::value<std::string>(),
       "time histories (CSV); sine: lead_position_m from the sine's start; measured: chainage of the carbody centre")(
       "record-every-ms", po::value<double>()->default_value(5.0),
-      "--out: one CSV row every this many ms (the summary's maxima use every time step)")(
-      "format", po::value<std::string>()->default_value("table"), "summary: table or json");
+      "--out: one CSV row every this many ms (the summary's maxima use every time step)");
+  present::AddFormatOption(opts, SimulateSummary());
   AddProfileOptions(opts, kRecognisedProfileText);
 }
 
@@ -147,13 +147,15 @@ response::InputOptions ParseInputOptions(const po::variables_map& vm) {
 
 }  // namespace
 
+present::OutputKind SimulateSummary() { return {{present::Format::kTable, present::Format::kJson}, "summary"}; }
+
 SimulateOptions ParseSimulate(const std::vector<std::string>& args, Context& ctx) {
   po::options_description opts("Options");
   AddSimulateOptions(opts);
   RefuseRemovedSimulateOptions(args);
   auto vm = ParseArgs(kSimulateSpec, args, opts, nullptr, ctx);
   SimulateOptions o;
-  o.format = CheckFormat(vm["format"].as<std::string>(), {"table", "json"});
+  o.format = present::FormatFromArgs(vm, SimulateSummary());
   ParseSimulateInput(vm, o);
   const bool is_sine = o.input == SimulateInput::kSine;
   o.section_m = vm["section-m"].as<double>();

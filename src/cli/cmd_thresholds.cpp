@@ -69,8 +69,8 @@ void AddThresholdsOptions(po::options_description& opts) {
       "round-mm", po::value<double>()->default_value(1.0), "rounding step [mm]")(
       "db", po::value<std::string>(), "store the tables in this database for analyze")(
       "monotone", po::bool_switch(), "also a conservative table whose amplitude never increases with speed (stored by --db)")(
-      "full-sweep", po::bool_switch(), "paper protocol: simulate every grid point and every amplitude (default: those that can change the table)")(
-      "format", po::value<std::string>()->default_value("json"), "output: json, csv, markdown or table");
+      "full-sweep", po::bool_switch(), "paper protocol: simulate every grid point and every amplitude (default: those that can change the table)");
+  present::AddFormatOption(opts, ThresholdTablesOutput());
 }
 
 // One of `choices` for `option`, else a UsageError naming them.
@@ -85,12 +85,17 @@ std::string Choice(const po::variables_map& vm, const char* option, const char* 
 
 }  // namespace
 
+present::OutputKind ThresholdTablesOutput() {
+  using present::Format;
+  return {{Format::kJson, Format::kCsv, Format::kMarkdown, Format::kTable}};
+}
+
 ThresholdsOptions ParseThresholds(const std::vector<std::string>& args, Context& ctx) {
   po::options_description opts("Options");
   AddThresholdsOptions(opts);
   auto vm = ParseArgs(kThresholdsSpec, args, opts, nullptr, ctx);
   ThresholdsOptions t;
-  t.format = CheckFormat(vm["format"].as<std::string>(), {"json", "csv", "markdown", "table"});
+  t.format = present::FormatFromArgs(vm, ThresholdTablesOutput());
   auto& o = t.thresholds;
   t.direction = vm["direction"].as<std::string>();
   o.direction = ParseDirection(t.direction);

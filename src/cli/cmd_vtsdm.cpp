@@ -7,6 +7,9 @@
 #include <nlohmann/json.hpp>
 
 #include "common.hpp"
+#include "present/csv.hpp"
+#include "present/json.hpp"
+#include "present/numbers.hpp"
 #include "trackwave/app/model_response.hpp"
 #include "trackwave/core/units.hpp"
 #include "vtsdm_commands.hpp"
@@ -16,16 +19,14 @@ namespace trackwave::cli {
 
 namespace {
 
-void PresentModes(const params::LoadedVehicle& vehicle, const std::vector<vtsdm::Mode>& modes, const std::string& format,
+void PresentModes(const params::LoadedVehicle& vehicle, const std::vector<vtsdm::Mode>& modes, present::Format format,
                   std::ostream& out) {
-  if (format == "json") {
+  if (format == present::Format::kJson) {
     nlohmann::json arr = nlohmann::json::array();
     for (const auto& m : modes)
       arr.push_back({{"label", m.label}, {"frequency_hz", m.frequency_hz}, {"damping_ratio", m.damping_ratio},
                      {"dominant_dof", m.dominant_dof}, {"dominant_energy_fraction", m.dominant_energy_fraction}});
-    out << nlohmann::json{{"vehicle", vehicle.params.name}, {"inputs", {{"vehicle", VehicleJson(vehicle)}}}, {"modes", arr}}
-               .dump(2)
-        << "\n";
+    present::PrintJson(out, {{"vehicle", vehicle.params.name}, {"inputs", {{"vehicle", VehicleJson(vehicle)}}}, {"modes", arr}});
     return;
   }
   out << fmt::format("{}: {} modes (rigid track, contact linearised at the static wheel load)\n", vehicle.params.name,
@@ -38,24 +39,23 @@ void PresentModes(const params::LoadedVehicle& vehicle, const std::vector<vtsdm:
 }
 
 void PresentResponse(const params::LoadedVehicle& vehicle, const TrackChoice& track,
-                     const std::vector<app::FrequencyResponsePoint>& points, const std::string& format, std::ostream& out) {
+                     const std::vector<app::FrequencyResponsePoint>& points, present::Format format, std::ostream& out) {
   const double per_mm = units::kMetresPerMillimetre;
-  if (format == "csv") {
-    out << "speed_kmh,wavelength_m,frequency_hz,acc_ms2_per_mm\n";
+  if (format == present::Format::kCsv) {
+    present::CsvWriter csv(out);
+    csv.Row({"speed_kmh", "wavelength_m", "frequency_hz", "acc_ms2_per_mm"});
     for (const auto& p : points)
-      out << fmt::format("{:g},{:g},{:.6g},{:.6g}\n", app::SpeedKmh(p.speed_ms), p.wavelength_m, p.frequency_hz,
-                         p.acc_ms2_per_m * per_mm);
+      csv.Row({present::Shortest(app::SpeedKmh(p.speed_ms)), present::Shortest(p.wavelength_m),
+               present::General(p.frequency_hz, 6), present::General(p.acc_ms2_per_m * per_mm, 6)});
     return;
   }
   nlohmann::json arr = nlohmann::json::array();
   for (const auto& p : points)
     arr.push_back({{"speed_kmh", app::SpeedKmh(p.speed_ms)}, {"wavelength_m", p.wavelength_m},
                    {"frequency_hz", p.frequency_hz}, {"acc_ms2_per_mm", p.acc_ms2_per_m * per_mm}});
-  out << nlohmann::json{{"vehicle", vehicle.params.name},
-                        {"inputs", {{"vehicle", VehicleJson(vehicle)}, {"track", track.json}}},
-                        {"response", arr}}
-             .dump(2)
-      << "\n";
+  present::PrintJson(out, {{"vehicle", vehicle.params.name},
+                           {"inputs", {{"vehicle", VehicleJson(vehicle)}, {"track", track.json}}},
+                           {"response", arr}});
 }
 
 }  // namespace
@@ -65,11 +65,11 @@ ModalOptions ParseModal(const std::vector<std::string>& args, Context& ctx) {
                          "trackwave modal --vehicle V [--format table|json]",
                          "trackwave modal --vehicle sample_data/vehicles/crh380.toml --format json"};
   po::options_description opts("Options");
-  opts.add_options()("vehicle", po::value<std::string>()->required(), "vehicle file (TOML)")(
-      "format", po::value<std::string>()->default_value("table"), "output: table or json");
+  opts.add_options()("vehicle", po::value<std::string>()->required(), "vehicle file (TOML)");
+  present::AddFormatOption(opts, present::Summary());
   auto vm = ParseArgs(spec, args, opts, nullptr, ctx);
   ModalOptions o;
-  o.format = CheckFormat(vm["format"].as<std::string>(), {"table", "json"});
+  o.format = present::FormatFromArgs(vm, present::Summary());
   o.vehicle_file = vm["vehicle"].as<std::string>();
   return o;
 }
@@ -97,11 +97,11 @@ ResponseOptions ParseResponse(const std::vector<std::string>& args, Context& ctx
       "rigid, flexible (CRTS III defaults) or a track file: vertical only, the Hertz spring in series with the rail "
       "receptance under each wheel (cross-receptances between wheels neglected)")(
       "point-x-m", po::value<double>()->default_value(0.0), "carbody point, forward of the centre [m] (e.g. 8.6875 above bogie 1)")(
-      "point-z-m", po::value<double>()->default_value(0.0), "carbody point, above the centre of gravity [m]")(
-      "format", po::value<std::string>()->default_value("csv"), "output: csv or json");
+      "point-z-m", po::value<double>()->default_value(0.0), "carbody point, above the centre of gravity [m]");
+  present::AddFormatOption(opts, present::Series());
   auto vm = ParseArgs(spec, args, opts, nullptr, ctx);
   ResponseOptions o;
-  o.format = CheckFormat(vm["format"].as<std::string>(), {"csv", "json"});
+  o.format = present::FormatFromArgs(vm, present::Series());
   o.direction = ParseDirection(vm["direction"].as<std::string>());
   for (double v : ParseNumberList(vm["speeds"].as<std::string>(), "--speeds")) o.speeds_ms.push_back(units::KmhToMs(v));
   o.wavelengths_m = ParseNumberList(vm["wavelengths"].as<std::string>(), "--wavelengths");

@@ -6,6 +6,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "present/csv.hpp"
+#include "present/json.hpp"
+#include "present/numbers.hpp"
 #include "trackwave/core/units.hpp"
 #include "trackwave/response/input.hpp"
 
@@ -15,6 +18,7 @@ namespace {
 
 using units::MToMm;
 using app::Maximum;
+using present::Fixed;
 
 // A run that did not converge has no meaningful maxima (they can reach 1e19): null.
 nlohmann::json PeakJson(const response::Peak& p, bool ok, double scale = 1) {
@@ -109,9 +113,7 @@ nlohmann::json SectionsJson(const std::vector<response::SimulatedSection>& secti
   nlohmann::json out = nlohmann::json::array();
   for (const auto& x : sections) {
     const bool ok = vtsdm::Usable(x.status);
-    auto v = [ok](double value, double scale = 1) {
-      return ok && std::isfinite(value) ? nlohmann::json(value * scale) : nlohmann::json();
-    };
+    auto v = [ok](double value, double scale = 1) { return ok ? present::Num(value * scale) : nlohmann::json(); };
     out.push_back({{"section_start_m", x.section_start_m},
                    {"section_end_m", x.section_end_m},
                    {"segment", x.segment_index + 1},
@@ -223,21 +225,26 @@ void PresentSineTable(const app::SineRun& run, const SimulateLabels& labels, std
 }  // namespace
 
 void WriteSineHistoryHeader(std::ostream& out) {
-  out << "time_s,lead_position_m,carbody_acc_z_ms2,carbody_acc_y_ms2,acc_z_above_bogie_1_ms2,"
-         "acc_z_above_bogie_2_ms2,min_wheel_load_kn,max_wheel_load_kn,max_q_over_p,max_unloading_ratio,"
-         "bogie1_z_mm,wheelset1_z_mm,rail_deflection_mm\n";
+  present::CsvWriter(out).Row({"time_s", "lead_position_m", "carbody_acc_z_ms2", "carbody_acc_y_ms2",
+                               "acc_z_above_bogie_1_ms2", "acc_z_above_bogie_2_ms2", "min_wheel_load_kn",
+                               "max_wheel_load_kn", "max_q_over_p", "max_unloading_ratio", "bogie1_z_mm",
+                               "wheelset1_z_mm", "rail_deflection_mm"});
 }
 
 void WriteSineHistoryRow(std::ostream& out, const vtsdm::SimulationSample& s) {
-  out << fmt::format("{:.4f},{:.3f},{:.6f},{:.6f},{:.6f},{:.6f},{:.4f},{:.4f},{:.5f},{:.5f},{:.4f},{:.4f},{:.4f}\n",
-                     s.time_s, s.lead_position_m, s.carbody_acc_z_ms2, s.carbody_acc_y_ms2, s.sensor_acc_z_ms2[0],
-                     s.sensor_acc_z_ms2[1], s.min_wheel_load_n * 1e-3, s.max_wheel_load_n * 1e-3, s.max_q_over_p,
-                     s.max_unloading_ratio, MToMm(s.bogie1_z_m), MToMm(s.wheelset1_z_m), MToMm(s.rail_deflection_m));
+  present::CsvWriter(out).Row({Fixed(s.time_s, 4), Fixed(s.lead_position_m, 3), Fixed(s.carbody_acc_z_ms2, 6),
+                               Fixed(s.carbody_acc_y_ms2, 6), Fixed(s.sensor_acc_z_ms2[0], 6),
+                               Fixed(s.sensor_acc_z_ms2[1], 6), Fixed(s.min_wheel_load_n * 1e-3, 4),
+                               Fixed(s.max_wheel_load_n * 1e-3, 4), Fixed(s.max_q_over_p, 5),
+                               Fixed(s.max_unloading_ratio, 5), Fixed(MToMm(s.bogie1_z_m), 4),
+                               Fixed(MToMm(s.wheelset1_z_m), 4), Fixed(MToMm(s.rail_deflection_m), 4)});
 }
 
 void WriteMeasuredHistory(std::ostream& out, const response::MeasuredSimulation& m, double speed_ms, double record_every_s) {
-  out << "segment,chainage_m,time_s,in_window,bridged,carbody_acc_z_ms2,carbody_acc_y_ms2,acc_z_above_bogie_1_ms2,"
-         "acc_z_above_bogie_2_ms2,min_wheel_load_kn,max_q_over_p,max_unloading_ratio,rail_deflection_mm\n";
+  present::CsvWriter csv(out);
+  csv.Row({"segment", "chainage_m", "time_s", "in_window", "bridged", "carbody_acc_z_ms2", "carbody_acc_y_ms2",
+           "acc_z_above_bogie_1_ms2", "acc_z_above_bogie_2_ms2", "min_wheel_load_kn", "max_q_over_p",
+           "max_unloading_ratio", "rail_deflection_mm"});
   for (const auto& s : m.segments) {
     const auto stride = static_cast<std::size_t>(std::max(1.0, std::round(record_every_s * speed_ms / s.spacing_m)));
     const auto& r = s.series;
@@ -250,26 +257,25 @@ void WriteMeasuredHistory(std::ostream& out, const response::MeasuredSimulation&
       for (std::size_t i = k >= stride ? k - stride + 1 : 0; i <= k && i < s.bridged.size(); ++i) bridged |= s.bridged[i] != 0;
       // Without alignment the lateral acceleration and Q/P are not computed: empty fields.
       const bool lat = m.has_lateral && !r.acc_y[0].empty();
-      out << fmt::format("{},{:.3f},{:.4f},{},{},{:.6f},{},{:.6f},{:.6f},{:.4f},{},{:.5f},{:.4f}\n",
-                         s.segment_index + 1, c, s.spacing_m * static_cast<double>(k) / speed_ms,
-                         c >= lo - 1e-9 && c <= hi + 1e-9 ? 1 : 0, bridged ? 1 : 0, r.acc_z[0][k],
-                         lat ? fmt::format("{:.6f}", s.direction * r.acc_y[0][k]) : std::string(), r.acc_z[1][k],
-                         r.acc_z[2][k], r.min_wheel_load_n[k] * 1e-3,
-                         lat ? fmt::format("{:.5f}", r.q_over_p[k]) : std::string(), r.unloading_ratio[k],
-                         MToMm(r.rail_deflection_m[k]));
+      csv.Row({std::to_string(s.segment_index + 1), Fixed(c, 3), Fixed(s.spacing_m * static_cast<double>(k) / speed_ms, 4),
+               c >= lo - 1e-9 && c <= hi + 1e-9 ? "1" : "0", bridged ? "1" : "0", Fixed(r.acc_z[0][k], 6),
+               lat ? Fixed(s.direction * r.acc_y[0][k], 6) : std::string(), Fixed(r.acc_z[1][k], 6),
+               Fixed(r.acc_z[2][k], 6), Fixed(r.min_wheel_load_n[k] * 1e-3, 4),
+               lat ? Fixed(r.q_over_p[k], 5) : std::string(), Fixed(r.unloading_ratio[k], 5),
+               Fixed(MToMm(r.rail_deflection_m[k]), 4)});
     }
   }
 }
 
 void PresentSine(const app::SineRun& run, const SimulateLabels& labels, const nlohmann::json& input,
-                 const std::string& format, std::ostream& out) {
-  if (format == "json") out << SineJson(run, labels, input).dump(2) << "\n";
+                 present::Format format, std::ostream& out) {
+  if (format == present::Format::kJson) present::PrintJson(out, SineJson(run, labels, input));
   else PresentSineTable(run, labels, out);
 }
 
 void PresentMeasured(const app::MeasuredRun& run, const SimulateLabels& labels, nlohmann::json input, double section_m,
-                     const std::string& source, const std::string& format, std::ostream& out) {
-  if (format != "json") return PresentMeasuredTable(run, labels, source, out);
+                     const std::string& source, present::Format format, std::ostream& out) {
+  if (format != present::Format::kJson) return PresentMeasuredTable(run, labels, source, out);
   const auto& m = run.simulation;
   input["band_m"] = {m.band.min_wavelength_m, m.band.max_wavelength_m};
   input["wheel_band_m"] = {m.wheel_band.min_wavelength_m, m.wheel_band.max_wavelength_m};
@@ -287,7 +293,7 @@ void PresentMeasured(const app::MeasuredRun& run, const SimulateLabels& labels, 
   j["speed_kmh"] = labels.speed_kmh;
   j["input"] = input;
   j["inputs"] = labels.inputs;
-  out << j.dump(2) << "\n";
+  present::PrintJson(out, j);
 }
 
 }  // namespace trackwave::cli

@@ -6,6 +6,7 @@
 #include <ostream>
 #include <string>
 
+#include "present/format.hpp"
 #include "trackwave/app/simulate.hpp"
 
 namespace trackwave::cli {
@@ -26,9 +27,9 @@ void WriteMeasuredHistory(std::ostream& out, const response::MeasuredSimulation&
 
 /// `input`: {"type": "sine", ...}.
 void PresentSine(const app::SineRun& run, const SimulateLabels& labels, const nlohmann::json& input,
-                 const std::string& format, std::ostream& out);
+                 present::Format format, std::ostream& out);
 /// `input`: {"type": "file" | "run", ...}; `source`: the file or "run ID", as the table names it.
 void PresentMeasured(const app::MeasuredRun& run, const SimulateLabels& labels, nlohmann::json input, double section_m,
-                     const std::string& source, const std::string& format, std::ostream& out);
+                     const std::string& source, present::Format format, std::ostream& out);
 
 }  // namespace trackwave::cli

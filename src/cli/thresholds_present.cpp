@@ -5,6 +5,10 @@
 
 #include <algorithm>
 
+#include "present/csv.hpp"
+#include "present/json.hpp"
+#include "present/numbers.hpp"
+#include "present/table.hpp"
 #include "trackwave/core/units.hpp"
 
 namespace trackwave::cli {
@@ -14,6 +18,9 @@ namespace {
 using units::MsToKmh;
 using units::MToMm;
 using Row = vtsdm::ThresholdRowResult;
+using present::Fixed;
+using present::Format;
+using present::Shortest;
 
 void PresentJson(const app::ThresholdTables& tables, const ThresholdReport& report, const Context& ctx) {
   const bool monotone = report.options.monotone;
@@ -29,22 +36,30 @@ void PresentJson(const app::ThresholdTables& tables, const ThresholdReport& repo
     j["vehicles"] = all;
     j["envelope"] = env;
   }
-  ctx.out << j.dump(2) << "\n";
+  present::PrintJson(ctx.out, j);
 }
 
 void PresentCsvRows(const std::string& title, const std::vector<Row>& rows, bool monotone, std::ostream& out) {
-  out << "# " << title << "\nspeed_kmh,sensitive_wavelength_m,a_max_ms2,linear_factor_ms2_per_mm,"
-      << "management_amplitude_mm,management_amplitude_rounded_mm,sensitive_wavelength_continuous_m"
-      << (monotone ? ",management_amplitude_monotone_mm" : "")
-      << ",sensitive_wavelength_grid_m,management_amplitude_grid_mm,management_amplitude_continuous_mm\n";
-  for (const auto& r : rows)
-    out << fmt::format("{:g},{:g},{:.4f},{:.5f},{:.3f},{:g},{:g}", MsToKmh(r.speed_ms), r.sensitive_wavelength_m,
-                       r.a_max_ms2, r.linear_factor_per_s2 * 1e-3, MToMm(r.management_amplitude_m),
-                       MToMm(r.management_amplitude_rounded_m), r.sensitive_wavelength_continuous_m)
-        << (monotone ? fmt::format(",{:g}", MToMm(r.management_amplitude_monotone_m)) : "")
-        << fmt::format(",{:g},{:.3f},{:.3f}", r.sensitive_wavelength_grid_m, MToMm(r.management_amplitude_grid_m),
-                       MToMm(r.management_amplitude_continuous_m))
-        << "\n";
+  present::CsvWriter csv(out);
+  csv.Comment(title);
+  std::vector<std::string> header{"speed_kmh", "sensitive_wavelength_m", "a_max_ms2", "linear_factor_ms2_per_mm",
+                                  "management_amplitude_mm", "management_amplitude_rounded_mm",
+                                  "sensitive_wavelength_continuous_m"};
+  if (monotone) header.push_back("management_amplitude_monotone_mm");
+  for (const char* h : {"sensitive_wavelength_grid_m", "management_amplitude_grid_mm", "management_amplitude_continuous_mm"})
+    header.push_back(h);
+  csv.Row(header);
+  for (const auto& r : rows) {
+    std::vector<std::string> f{Shortest(MsToKmh(r.speed_ms)), Shortest(r.sensitive_wavelength_m), Fixed(r.a_max_ms2, 4),
+                               Fixed(r.linear_factor_per_s2 * 1e-3, 5), Fixed(MToMm(r.management_amplitude_m), 3),
+                               Shortest(MToMm(r.management_amplitude_rounded_m)),
+                               Shortest(r.sensitive_wavelength_continuous_m)};
+    if (monotone) f.push_back(Shortest(MToMm(r.management_amplitude_monotone_m)));
+    f.push_back(Shortest(r.sensitive_wavelength_grid_m));
+    f.push_back(Fixed(MToMm(r.management_amplitude_grid_m), 3));
+    f.push_back(Fixed(MToMm(r.management_amplitude_continuous_m), 3));
+    csv.Row(f);
+  }
 }
 
 // The columns Markdown and the table share: a heading for each and the cell of a row.
@@ -93,29 +108,25 @@ void PresentMarkdownRows(const std::string& title, const std::vector<Row>& rows,
   out << "\n";
 }
 
-// Columns right-aligned to their widest cell, two spaces apart (as `runs` and `sections`).
+// Columns right-aligned to their widest cell (present::Table, as `runs` and `sections`).
 void PresentTableRows(const std::string& title, const std::vector<Row>& rows, bool monotone, std::ostream& out) {
   const auto columns = Columns(monotone);
-  std::vector<std::vector<std::string>> cells(1);
-  for (const auto* c : columns) cells[0].push_back(c->table);
+  std::vector<present::Column> headings;
+  for (const auto* c : columns) headings.push_back({c->table, present::Align::kRight, 0, true});
+  present::Table table(headings);
   for (const auto& r : rows) {
-    cells.emplace_back();
-    for (const auto* c : columns) cells.back().push_back(c->cell(r));
+    std::vector<std::string> cells;
+    for (const auto* c : columns) cells.push_back(c->cell(r));
+    table.AddRow(cells);
   }
-  std::vector<std::size_t> width(columns.size(), 0);
-  for (const auto& line : cells)
-    for (std::size_t i = 0; i < line.size(); ++i) width[i] = std::max(width[i], line[i].size());
   out << title << "\n";
-  for (const auto& line : cells) {
-    for (std::size_t i = 0; i < line.size(); ++i) out << fmt::format("{}{:>{}}", i ? "  " : "", line[i], width[i]);
-    out << "\n";
-  }
+  table.Print(out);
 }
 
-void PresentRows(const std::string& format, const std::string& title, const std::vector<Row>& rows, bool monotone,
+void PresentRows(Format format, const std::string& title, const std::vector<Row>& rows, bool monotone,
                  std::ostream& out) {
-  if (format == "csv") PresentCsvRows(title, rows, monotone, out);
-  else if (format == "markdown") PresentMarkdownRows(title, rows, monotone, out);
+  if (format == Format::kCsv) PresentCsvRows(title, rows, monotone, out);
+  else if (format == Format::kMarkdown) PresentMarkdownRows(title, rows, monotone, out);
   else PresentTableRows(title, rows, monotone, out);
 }
 
@@ -123,8 +134,8 @@ void PresentRows(const std::string& format, const std::string& title, const std:
 
 void PresentThresholds(const app::ThresholdTables& tables, const ThresholdReport& report, const Context& ctx) {
   const auto& t = report.options;
-  if (t.format == "json") return PresentJson(tables, report, ctx);
-  const std::string note = t.format == "csv" ? "# " : "";
+  if (t.format == Format::kJson) return PresentJson(tables, report, ctx);
+  const std::string note = t.format == Format::kCsv ? "# " : "";
   for (const auto& r : tables.results) {
     PresentRows(t.format,
                 fmt::format("{} ({} protocol, {} search, {} rounding to {:g} mm, [a] = {:g} m/s²)", r.vehicle, t.protocol,
@@ -135,7 +146,7 @@ void PresentThresholds(const app::ThresholdTables& tables, const ThresholdReport
                            g.a_max_per_wavelength, g.a_max_r2, g.k_slope * 1e-3 / units::kKmhPerMetresPerSecond,
                            g.k_intercept * 1e-3, g.k_r2);
     for (const auto& w : r.warnings) ctx.out << note << "warning: " << w << "\n";
-    if (t.format != "csv") ctx.out << "\n";
+    if (t.format != Format::kCsv) ctx.out << "\n";
   }
   if (!tables.envelope.empty())
     PresentRows(t.format, "envelope: longest sensitive wavelength, smallest amplitude", tables.envelope, t.monotone, ctx.out);

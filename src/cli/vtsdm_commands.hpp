@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "common.hpp"
+#include "present/format.hpp"
 #include "trackwave/io/profile.hpp"
 #include "trackwave/response/input.hpp"
 #include "trackwave/vtsdm/dynamics.hpp"
@@ -18,7 +19,7 @@ namespace trackwave::cli {
 
 struct ModalOptions {
   std::string vehicle_file;
-  std::string format = "table";  ///< table or json
+  present::Format format = present::Format::kTable;  ///< table or json
 };
 ModalOptions ParseModal(const std::vector<std::string>& args, Context& ctx);
 
@@ -29,7 +30,7 @@ struct ResponseOptions {
   vtsdm::Direction direction = vtsdm::Direction::kVertical;
   std::string track = "rigid";  ///< rigid, flexible or a track file
   vtsdm::CarbodyPoint point{"point", 0, 0, 0};
-  std::string format = "csv";   ///< csv or json
+  present::Format format = present::Format::kCsv;  ///< csv or json
 };
 ResponseOptions ParseResponse(const std::vector<std::string>& args, Context& ctx);
 
@@ -57,7 +58,7 @@ struct SimulateOptions {
   double dt_s = 0.001;
   double record_every_s = 0.005;
   std::optional<std::string> out;  ///< --out: time histories (CSV)
-  std::string format = "table";    ///< table or json
+  present::Format format = present::Format::kTable;  ///< table or json
 };
 SimulateOptions ParseSimulate(const std::vector<std::string>& args, Context& ctx);
 
@@ -70,8 +71,12 @@ struct ThresholdsOptions {
   double amplitude_mm = 2, round_mm = 1;
   bool monotone = false;
   std::optional<std::string> db;
-  std::string format = "json";  ///< json, csv, markdown or table
+  present::Format format = present::Format::kJson;  ///< json, csv, markdown or table
 };
 ThresholdsOptions ParseThresholds(const std::vector<std::string>& args, Context& ctx);
+
+/// The --format choices of simulate's summary and of the threshold tables (the first the default).
+present::OutputKind SimulateSummary();
+present::OutputKind ThresholdTablesOutput();
 
 }  // namespace trackwave::cli

@@ -23,7 +23,7 @@ TEST(ParseModal, DefaultsToATableAndRefusesCsv) {
   Quiet q;
   const auto o = ParseModal({"--vehicle", kVehicle}, q.ctx);
   EXPECT_EQ(o.vehicle_file, kVehicle);
-  EXPECT_EQ(o.format, "table");
+  EXPECT_EQ(o.format, present::Format::kTable);
   EXPECT_THROW(ParseModal({"--vehicle", kVehicle, "--format", "csv"}, q.ctx), UsageError);
 }
 
@@ -34,7 +34,7 @@ TEST(ParseResponse, SpeedsInMetresPerSecondAndNoFlexibleLateral) {
   EXPECT_DOUBLE_EQ(o.speeds_ms[1], units::KmhToMs(350));
   EXPECT_EQ(o.wavelengths_m.size(), 17u);  // 40:200:10
   EXPECT_EQ(o.track, "rigid");
-  EXPECT_EQ(o.format, "csv");
+  EXPECT_EQ(o.format, present::Format::kCsv);
   EXPECT_EQ(o.point.x_m, 8.6875);
   EXPECT_THROW(ParseResponse({"--vehicle", kVehicle, "--speeds", "300", "--track", "flexible", "--direction", "lateral"},
                              q.ctx),
@@ -54,7 +54,7 @@ TEST(ParseSimulate, SineDefaults) {
   EXPECT_EQ(o.sine.direction, vtsdm::Direction::kVertical);
   EXPECT_DOUBLE_EQ(o.dt_s, 0.001);
   EXPECT_DOUBLE_EQ(o.record_every_s, 0.005);
-  EXPECT_EQ(o.format, "table");
+  EXPECT_EQ(o.format, present::Format::kTable);
   EXPECT_FALSE(o.out);
 }
 
@@ -106,7 +106,7 @@ TEST(ParseThresholds, DefaultsAndEveryFormat) {
   Quiet q;
   const auto o = ParseThresholds({"--vehicle", kVehicle, "--vehicle", "b.toml", "--speeds", "250,350"}, q.ctx);
   EXPECT_EQ(o.vehicle_files, (std::vector<std::string>{kVehicle, "b.toml"}));
-  EXPECT_EQ(o.format, "json");
+  EXPECT_EQ(o.format, present::Format::kJson);
   EXPECT_EQ(o.protocol, "paper");
   EXPECT_EQ(o.thresholds.protocol, vtsdm::Protocol::kPaper);
   EXPECT_EQ(o.track, "flexible");
@@ -116,7 +116,7 @@ TEST(ParseThresholds, DefaultsAndEveryFormat) {
   EXPECT_EQ(o.thresholds.amplitudes_m.size(), 6u);
   EXPECT_FALSE(o.db);
   for (const char* f : {"json", "csv", "markdown", "table"})
-    EXPECT_EQ(ParseThresholds({"--vehicle", kVehicle, "--speeds", "250", "--format", f}, q.ctx).format, f);
+    EXPECT_STREQ(present::ToString(ParseThresholds({"--vehicle", kVehicle, "--speeds", "250", "--format", f}, q.ctx).format), f);
   EXPECT_THROW(ParseThresholds({"--vehicle", kVehicle, "--speeds", "250", "--protocol", "foo"}, q.ctx), UsageError);
   EXPECT_THROW(ParseThresholds({"--vehicle", kVehicle, "--speeds", "250", "--search", "foo"}, q.ctx), UsageError);
   EXPECT_THROW(ParseThresholds({"--vehicle", kVehicle, "--speeds", "250", "--format", "xml"}, q.ctx), UsageError);
