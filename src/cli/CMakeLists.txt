@@ -4,8 +4,14 @@ add_library(trackwave_cli_present STATIC present/csv.cpp present/numbers.cpp pre
 target_include_directories(trackwave_cli_present PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(trackwave_cli_present PUBLIC fmt::fmt nlohmann_json::nlohmann_json Boost::program_options)
 
-add_library(trackwave_cli STATIC common.cpp cmd_ingest.cpp cmd_batch.cpp cmd_merge.cpp cmd_tune_fft.cpp analysis_options.cpp cmd_signal.cpp cmd_analyze.cpp cmd_vtsdm.cpp cmd_thresholds.cpp vtsdm_options.cpp
-  cmd_align.cpp cmd_trend.cpp cmd_report.cpp cmd_sections.cpp)
+# The commands (commands/), the options several share (options/), the presenters of domain
+# results (present/findings ...); the vehicle-track commands beside them.
+add_library(trackwave_cli STATIC common.cpp options/analysis.cpp present/findings.cpp
+  commands/align.cpp commands/analyze.cpp commands/batch.cpp commands/findings.cpp commands/ingest.cpp
+  commands/merge.cpp commands/report.cpp commands/runs.cpp commands/sections.cpp commands/signal.cpp
+  commands/trend.cpp commands/tune_fft.cpp
+  cmd_vtsdm.cpp cmd_thresholds.cpp vtsdm_options.cpp)
+target_include_directories(trackwave_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(trackwave_cli PUBLIC trackwave_cli_present trackwave::app trackwave::params Boost::program_options)
 add_executable(trackwave main.cpp)
 target_link_libraries(trackwave PRIVATE trackwave_cli)

@@ -367,4 +367,23 @@ TEST_F(QueryCommands, RunsTableHasAHeaderTrackAndDate) {
   EXPECT_NE(j.out.find("\"track\": \"down\""), std::string::npos);
 }
 
+// A listing offers table, csv and json, as every listing does; the channel list is one
+// quoted CSV field.
+TEST_F(QueryCommands, RunsCsvHasOneRowPerRunWithTheChannelsQuoted) {
+  ASSERT_EQ(Run("ingest sample_data/line_a_up.csv --db " + Db()).status, 0);
+  const auto r = Run("runs --db " + Db() + " --format csv");
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::istringstream lines(r.out);
+  std::string header, row, extra;
+  std::getline(lines, header);
+  std::getline(lines, row);
+  EXPECT_FALSE(std::getline(lines, extra)) << r.out;
+  EXPECT_EQ(header, "id,line,track,date,chainage_start_m,chainage_end_m,spacing_m,samples,segments,direction,"
+                    "source_file,source_sha256,profile,vehicle,channels");
+  EXPECT_EQ(row.rfind("1,HSR-A,up,2026-11-20,100000.00,112000.00,0.25,47602,2,increasing,sample_data/line_a_up.csv,", 0),
+            0u) << row;
+  EXPECT_NE(row.find(",\"ll_left,ll_right,al_left,al_right,gauge,cross_level,speed\""), std::string::npos) << row;
+  EXPECT_EQ(Run("runs --db " + Db() + " --format xml").status, 2);
+}
+
 }  // namespace

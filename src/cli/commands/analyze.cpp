@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// trackwave analyze / findings / runs.
+// trackwave analyze: score stored runs (app::ScoreRuns) and show what was found.
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common.hpp"
+#include "present/findings.hpp"
 #include "trackwave/app/analyse.hpp"
 #include "trackwave/app/ingest.hpp"
 #include "trackwave/app/response.hpp"
@@ -21,41 +22,10 @@
 
 namespace trackwave::cli {
 
+using present::FindingJson;
+using present::FindingLine;
+
 namespace {
-
-nlohmann::json FindingJson(const scoring::Finding& f) {
-  if (f.kind == "response")  // value and limit are accelerations
-    return {{"kind", f.kind},          {"channel", Info(f.channel).name}, {"band", f.band},
-            {"section_start_m", f.section_start_m}, {"section_end_m", f.section_end_m}, {"chainage_m", f.chainage_m},
-            {"value_ms2", f.value_m},  {"limit_ms2", f.limit_m},       {"ratio", f.ratio},
-            {"severity", f.severity},  {"severity_name", scoring::SeverityName(f.severity)},
-            {"speed_kmh", units::MsToKmh(f.speed_ms)}, {"description", f.description}};
-  nlohmann::json j{{"kind", f.kind},
-                   {"channel", Info(f.channel).name},
-                   {"band", f.band},
-                   {"section_start_m", f.section_start_m},
-                   {"section_end_m", f.section_end_m},
-                   {"chainage_m", f.chainage_m},
-                   {"value_mm", units::MToMm(f.value_m)},
-                   {"limit_mm", units::MToMm(f.limit_m)},
-                   {"ratio", f.ratio},
-                   {"severity", f.severity},
-                   {"severity_name", scoring::SeverityName(f.severity)},
-                   {"speed_kmh", units::MsToKmh(f.speed_ms)},
-                   {"description", f.description}};
-  j["sensitive_wavelength_m"] = std::isnan(f.sensitive_wavelength_m) ? nlohmann::json() : nlohmann::json(f.sensitive_wavelength_m);
-  return j;
-}
-
-std::string FindingLine(const scoring::Finding& f) {
-  if (f.kind == "response")
-    return fmt::format("  {:>6} {:<15} {:<9} {:>10.2f} m  {:>6} m/s2  allowable {} m/s2  ratio {:>4.2f}  {:.0f} km/h  {}",
-                       scoring::SeverityName(f.severity), f.kind, Info(f.channel).name, f.chainage_m,
-                       Significant(f.value_m), Significant(f.limit_m), f.ratio, units::MsToKmh(f.speed_ms), f.band);
-  return fmt::format("  {:>6} {:<15} {:<9} {:>10.2f} m  {:>7.2f} mm  limit {:>5.2f} mm  ratio {:>4.2f}  {:.0f} km/h  {}",
-                     scoring::SeverityName(f.severity), f.kind, Info(f.channel).name, f.chainage_m,
-                     units::MToMm(f.value_m), units::MToMm(f.limit_m), f.ratio, units::MsToKmh(f.speed_ms), f.band);
-}
 
 // "61 sections of 200 m" when each had a speed; "61 sections of 200 m: 61 not scored (no speed), 0"
 // otherwise (then " scored against ..."): sections without a speed are scored against nothing.
@@ -91,38 +61,6 @@ std::string ThresholdRowLine(const scoring::AppliedThreshold& t) {
                                          : fmt::format("table \"{}\"", t.table));
 }
 
-// "runs 1-3, 7" (the stored run ids, consecutive ones as ranges), or "no runs".
-std::string StoredRunIds(const store::Database& db) {
-  std::vector<long long> ids;
-  for (const auto& r : db.ListRuns()) ids.push_back(r.id);
-  if (ids.empty()) return "no runs";
-  std::string out;
-  for (std::size_t k = 0; k < ids.size();) {
-    std::size_t e = k;
-    while (e + 1 < ids.size() && ids[e + 1] == ids[e] + 1) ++e;
-    out += (out.empty() ? "" : ", ") + (e == k ? std::to_string(ids[k]) : fmt::format("{}-{}", ids[k], ids[e]));
-    k = e + 1;
-  }
-  return (ids.size() == 1 ? "run " : "runs ") + out;
-}
-
-// Refuses a run id or a line name the database has no run of (exit 1), naming what it has: an
-// unknown run must not read as a run without defects.
-void RequireRunAndLine(const store::Database& db, std::optional<long long> run, const std::optional<std::string>& line) {
-  if (run && !db.GetRun(*run))
-    throw InputError(fmt::format("{}: no run with id {} (it has {})", db.path(), *run, StoredRunIds(db)));
-  if (!line) return;
-  std::vector<std::string> lines;
-  for (const auto& [l, track] : db.StoredLinesAndTracks())
-    if (std::find(lines.begin(), lines.end(), l) == lines.end()) lines.push_back(l);
-  if (std::find(lines.begin(), lines.end(), *line) != lines.end()) return;
-  throw InputError(fmt::format("{}: no runs of line \"{}\" ({})", db.path(), *line,
-                               lines.empty() ? "no run has a line name" : "lines: " + fmt::format("{}", fmt::join(lines, ", "))));
-}
-
-}  // namespace
-
-namespace {
 // The run-wide maxima of a response scoring, each with the section and the window it was taken
 // over; null when no section was scored.
 nlohmann::json ResponseMaximaJson(const response::ResponseAnalysis& r) {
@@ -336,124 +274,6 @@ int RunAnalyze(const std::vector<std::string>& args, Context& ctx) {
   }
   if (format == "json") ctx.out << nlohmann::json{{"database", db.path()}, {"runs", report}}.dump(2) << "\n";
   return failures ? 1 : 0;
-}
-
-int RunFindings(const std::vector<std::string>& args, Context& ctx) {
-  const CommandSpec spec{"findings", "list stored findings",
-                         "trackwave findings --db DB [--run ID|--line L] [--min-severity N] [--format table|csv|json]",
-                         "trackwave findings --db track.db --min-severity 2 --format csv > work_orders.csv"};
-  po::options_description opts("Options");
-  opts.add_options()("db", po::value<std::string>()->required(), "SQLite database")(
-      "run", po::value<long long>(), "only this run")("line", po::value<std::string>(), "only runs of this line")(
-      "min-severity", po::value<int>()->default_value(1), "1 watch, 2 action, 3 urgent")(
-      "format", po::value<std::string>()->default_value("table"), "output: table, csv or json");
-  auto vm = ParseArgs(spec, args, opts, nullptr, ctx);
-  const auto format = CheckFormat(vm["format"].as<std::string>(), {"table", "csv", "json"});
-  const int min_sev = vm["min-severity"].as<int>();
-  if (min_sev < 1 || min_sev > 3) throw UsageError(fmt::format("--min-severity {}: expected 1, 2 or 3", min_sev));
-  std::optional<long long> run;
-  std::optional<std::string> line;
-  if (vm.count("run")) run = vm["run"].as<long long>();
-  if (vm.count("line")) line = vm["line"].as<std::string>();
-  store::Database db(vm["db"].as<std::string>(), store::OpenMode::kReadOnly);
-  RequireRunAndLine(db, run, line);
-  const auto rows = db.QueryFindings(run, line, min_sev);
-  // Runs in scope never analysed: their findings are unknown, not none.
-  std::vector<long long> unanalysed;
-  for (const auto& r : db.ListRuns(line))
-    if ((!run || r.id == *run) && !db.LoadAnalysis(r.id)) unanalysed.push_back(r.id);
-  const std::string not_analysed =
-      unanalysed.empty() ? std::string()
-      : unanalysed.size() == 1
-          ? fmt::format("run {} is not analysed, so its findings are unknown, not none: `trackwave analyze --db {} "
-                        "--run {}` scores it", unanalysed[0], db.path(), unanalysed[0])
-          : fmt::format("runs {} are not analysed, so their findings are unknown, not none: `trackwave analyze --db {} "
-                        "--run ID` scores a run", fmt::join(unanalysed, ", "), db.path());
-  if (format == "json") {
-    nlohmann::json arr = nlohmann::json::array();
-    for (const auto& s : rows) {
-      auto j = FindingJson(s.finding);
-      j["id"] = s.id;
-      j["run_id"] = s.run_id;
-      j["line"] = s.line;
-      arr.push_back(j);
-    }
-    ctx.out << nlohmann::json{{"findings", arr}, {"runs_not_analysed", unanalysed}}.dump(2) << "\n";
-  } else if (format == "csv") {
-    if (!not_analysed.empty()) ctx.err << "trackwave: warning: " << not_analysed << "\n";
-    // Each finding in its own unit: geometry findings in value_mm/limit_mm, response findings
-    // (carbody accelerations) in value_ms2/limit_ms2, the other pair empty (docs/commands.md).
-    ctx.out << "id,run_id,line,kind,channel,band,section_start_m,section_end_m,chainage_m,value_mm,limit_mm,ratio,"
-               "severity,severity_name,speed_kmh,sensitive_wavelength_m,value_ms2,limit_ms2\n";
-    for (const auto& s : rows) {
-      const auto& f = s.finding;
-      const bool acceleration = f.kind == "response";
-      const std::string mm = acceleration ? std::string(",")
-                                          : fmt::format("{:.3f},{:.3f}", units::MToMm(f.value_m), units::MToMm(f.limit_m));
-      const std::string ms2 = acceleration ? fmt::format("{:.4f},{:.4f}", f.value_m, f.limit_m) : std::string(",");
-      ctx.out << fmt::format("{},{},{},{},{},{},{:.1f},{:.1f},{:.2f},{},{:.3f},{},{},{:.1f},{},{}\n", s.id, s.run_id,
-                             CsvField(s.line), CsvField(f.kind), Info(f.channel).name, CsvField(f.band), f.section_start_m,
-                             f.section_end_m, f.chainage_m, mm, f.ratio, f.severity, scoring::SeverityName(f.severity),
-                             units::MsToKmh(f.speed_ms),
-                             std::isnan(f.sensitive_wavelength_m) ? std::string() : fmt::format("{:g}", f.sensitive_wavelength_m),
-                             ms2);
-    }
-  } else {
-    ctx.out << fmt::format("{} findings in {}\n", rows.size(), db.path());
-    if (!not_analysed.empty()) ctx.out << "note: " << not_analysed << "\n";
-    long long last_run = -1;
-    for (const auto& s : rows) {
-      if (s.run_id != last_run) {
-        ctx.out << fmt::format("run {} ({}{}):\n", s.run_id, s.source_file, s.line.empty() ? "" : ", line " + s.line);
-        last_run = s.run_id;
-      }
-      ctx.out << FindingLine(s.finding) << "\n";
-    }
-  }
-  return 0;
-}
-
-int RunRuns(const std::vector<std::string>& args, Context& ctx) {
-  const CommandSpec spec{"runs", "list the stored runs", "trackwave runs --db DB [--line L] [--format table|json]",
-                         "trackwave runs --db track.db"};
-  po::options_description opts("Options");
-  opts.add_options()("db", po::value<std::string>()->required(), "SQLite database")(
-      "line", po::value<std::string>(), "only runs of this line")(
-      "format", po::value<std::string>()->default_value("table"), "output: table or json");
-  auto vm = ParseArgs(spec, args, opts, nullptr, ctx);
-  const auto format = CheckFormat(vm["format"].as<std::string>(), {"table", "json"});
-  std::optional<std::string> line;
-  if (vm.count("line")) line = vm["line"].as<std::string>();
-  store::Database db(vm["db"].as<std::string>(), store::OpenMode::kReadOnly);
-  RequireRunAndLine(db, std::nullopt, line);
-  const auto runs = db.ListRuns(line);
-  nlohmann::json arr = nlohmann::json::array();
-  if (format == "table") {
-    // One header line, then a run a line; line and track as wide as their longest value.
-    auto text = [](const std::string& v) { return v.empty() ? std::string("-") : v; };
-    auto span = [](const store::RunSummary& r) { return fmt::format("{:.2f}-{:.2f}", r.chainage_start_m, r.chainage_end_m); };
-    std::size_t wl = 4, wt = 5, wc = 10;
-    for (const auto& r : runs)
-      wl = std::max(wl, text(r.line).size()), wt = std::max(wt, text(r.track).size()), wc = std::max(wc, span(r).size());
-    ctx.out << fmt::format("{:>4}  {:<{}}  {:<{}}  {:<10}  {:>{}}  {:>8}  {:>8}  {:<10}  {}  [{}]\n", "id", "line", wl,
-                           "track", wt, "date", "chainage_m", wc, "samples", "segments", "direction", "source", "channels");
-    for (const auto& r : runs)
-      ctx.out << fmt::format("{:>4}  {:<{}}  {:<{}}  {:<10}  {:>{}}  {:>8}  {:>8}  {:<10}  {}  [{}]\n", r.id, text(r.line),
-                             wl, text(r.track), wt, text(r.recorded_date), span(r), wc, r.sample_count, r.segment_count,
-                             r.travel_direction, r.source_file, r.channels);
-    if (runs.empty()) ctx.out << fmt::format("(no runs stored in {})\n", db.path());
-  }
-  for (const auto& r : runs) {
-    if (format == "json")
-      arr.push_back({{"id", r.id}, {"source_file", r.source_file}, {"source_sha256", r.source_sha256},
-                     {"ingested_at", r.ingested_at}, {"profile", r.profile}, {"line", r.line}, {"track", r.track},
-                     {"travel_direction", r.travel_direction}, {"chainage_start_m", r.chainage_start_m},
-                     {"chainage_end_m", r.chainage_end_m}, {"spacing_m", r.spacing_m}, {"samples", r.sample_count},
-                     {"segments", r.segment_count}, {"channels", r.channels}, {"recorded_date", r.recorded_date},
-                     {"vehicle", r.vehicle}, {"content", RunContentJson(db, r.id)}});
-  }
-  if (format == "json") ctx.out << nlohmann::json{{"runs", arr}}.dump(2) << "\n";
-  return 0;
 }
 
 }  // namespace trackwave::cli

@@ -1,0 +1,40 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+// Read-only queries of a database for the listing commands (runs, findings): what is stored,
+// checked against what was asked for.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "trackwave/scoring/analysis.hpp"
+#include "trackwave/store/database.hpp"
+
+namespace trackwave::app {
+
+/// Refuses a run id or a line name the database has no run of (InputError naming what it has:
+/// "runs 1-3, 7", the lines): an unknown run must not read as a run without defects.
+void RequireRunAndLine(const store::Database& db, std::optional<long long> run, const std::optional<std::string>& line);
+
+/// A stored run with its content estimates (empty when it has none yet: ingested before they
+/// were made and not analysed since).
+struct RunListing {
+  store::RunSummary run;
+  std::vector<scoring::ChannelContent> content;
+};
+/// The stored runs (of `line` if given, which must exist: RequireRunAndLine).
+std::vector<RunListing> ListRuns(const store::Database& db, const std::optional<std::string>& line);
+
+struct FindingsQuery {
+  std::optional<long long> run;
+  std::optional<std::string> line;
+  int min_severity = 1;  ///< 1 watch, 2 action, 3 urgent
+};
+struct FindingsListing {
+  std::vector<store::StoredFinding> findings;
+  /// Runs in scope never analysed: their findings are unknown, not none.
+  std::vector<long long> runs_not_analysed;
+};
+/// The stored findings of the query's scope (run and line checked: RequireRunAndLine).
+FindingsListing ListFindings(const store::Database& db, const FindingsQuery& query);
+
+}  // namespace trackwave::app

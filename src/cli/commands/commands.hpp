@@ -1,0 +1,37 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+// Each command in three steps: ParseX (the options, checked; opens nothing, so that a test can
+// call it without a database), one use case in app/, a presenter (present/). The options of the
+// commands whose parsing is tested on its own.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common.hpp"
+#include "present/format.hpp"
+#include "trackwave/app/queries.hpp"
+
+namespace trackwave::cli {
+
+struct RunsOptions {
+  std::string db;
+  std::optional<std::string> line;
+  present::Format format = present::Format::kTable;
+};
+RunsOptions ParseRuns(const std::vector<std::string>& args, Context& ctx);
+
+struct FindingsOptions {
+  std::string db;
+  app::FindingsQuery query;
+  present::Format format = present::Format::kTable;
+};
+FindingsOptions ParseFindings(const std::vector<std::string>& args, Context& ctx);
+
+struct SectionsOptions {
+  std::string db;
+  long long run_id = 0;
+  present::Format format = present::Format::kTable;
+};
+SectionsOptions ParseSections(const std::vector<std::string>& args, Context& ctx);
+
+}  // namespace trackwave::cli
