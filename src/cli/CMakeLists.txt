@@ -5,12 +5,13 @@ target_include_directories(trackwave_cli_present PUBLIC ${CMAKE_CURRENT_SOURCE_D
 target_link_libraries(trackwave_cli_present PUBLIC fmt::fmt nlohmann_json::nlohmann_json Boost::program_options)
 
 # The commands (commands/), the options several share (options/), the presenters of domain
-# results (present/findings ...); the vehicle-track commands beside them.
+# results (present/findings, present/simulate ...).
 add_library(trackwave_cli STATIC common.cpp options/analysis.cpp present/findings.cpp
   commands/align.cpp commands/analyze.cpp commands/batch.cpp commands/findings.cpp commands/ingest.cpp
   commands/merge.cpp commands/report.cpp commands/runs.cpp commands/sections.cpp commands/signal.cpp
   commands/trend.cpp commands/tune_fft.cpp
-  cmd_vtsdm.cpp cmd_simulate.cpp simulate_present.cpp cmd_thresholds.cpp thresholds_present.cpp vtsdm_options.cpp)
+  commands/modal.cpp commands/response.cpp commands/simulate.cpp commands/thresholds.cpp options/vehicle_track.cpp
+  present/simulate.cpp present/thresholds.cpp)
 target_include_directories(trackwave_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(trackwave_cli PUBLIC trackwave_cli_present trackwave::app trackwave::params Boost::program_options)
 add_executable(trackwave main.cpp)

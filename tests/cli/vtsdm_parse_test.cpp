@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "trackwave/core/units.hpp"
-#include "vtsdm_commands.hpp"
+#include "commands/vtsdm.hpp"
 
 namespace trackwave::cli {
 namespace {

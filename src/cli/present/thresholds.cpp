@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "thresholds_present.hpp"
+#include "present/thresholds.hpp"
 
 #include <fmt/format.h>
 

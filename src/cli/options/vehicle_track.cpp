@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "vtsdm_options.hpp"
+#include "options/vehicle_track.hpp"
 
 #include <fmt/format.h>
 

@@ -7,7 +7,7 @@
 
 #include "common.hpp"
 #include "trackwave/app/thresholds.hpp"
-#include "vtsdm_commands.hpp"
+#include "commands/vtsdm.hpp"
 
 namespace trackwave::cli {
 

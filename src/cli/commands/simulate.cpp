@@ -7,15 +7,15 @@
 #include <optional>
 #include <sstream>
 
+#include "commands/vtsdm.hpp"
 #include "common.hpp"
-#include "simulate_present.hpp"
+#include "options/vehicle_track.hpp"
+#include "present/simulate.hpp"
 #include "trackwave/app/simulate.hpp"
 #include "trackwave/core/error.hpp"
 #include "trackwave/core/units.hpp"
 #include "trackwave/io/reader.hpp"
 #include "trackwave/store/database.hpp"
-#include "vtsdm_commands.hpp"
-#include "vtsdm_options.hpp"
 
 namespace trackwave::cli {
 

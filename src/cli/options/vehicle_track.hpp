@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Options shared by the vehicle-track commands (modal, response, simulate, thresholds): number
-// lists, vehicle and track files, direction. Private to the CLI.
+// lists, vehicle and track files, direction.
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>

@@ -6,14 +6,14 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "commands/vtsdm.hpp"
 #include "common.hpp"
-#include "thresholds_present.hpp"
+#include "options/vehicle_track.hpp"
+#include "present/thresholds.hpp"
 #include "trackwave/app/thresholds.hpp"
 #include "trackwave/core/error.hpp"
 #include "trackwave/core/units.hpp"
 #include "trackwave/store/database.hpp"
-#include "vtsdm_commands.hpp"
-#include "vtsdm_options.hpp"
 
 namespace trackwave::cli {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "simulate_present.hpp"
+#include "present/simulate.hpp"
 
 #include <fmt/format.h>
 
