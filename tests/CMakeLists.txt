@@ -112,3 +112,6 @@ trackwave_test(vtsdm_parse_test SOURCES cli/vtsdm_parse_test.cpp LIBS trackwave_
 
 # The command line's presentation layer (src/cli/present/): CSV quoting, tables, --format.
 trackwave_test(cli_present_test SOURCES cli/present_test.cpp LIBS trackwave_cli_present)
+trackwave_test(thresholds_cli_test SOURCES cli/thresholds_cli_test.cpp)
+add_dependencies(thresholds_cli_test trackwave)
+target_compile_definitions(thresholds_cli_test PRIVATE TRACKWAVE_EXE="$<TARGET_FILE:trackwave>")

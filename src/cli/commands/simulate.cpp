@@ -61,8 +61,8 @@ void AddSimulateOptions(po::options_description& opts) {
   AddProfileOptions(opts, kRecognisedProfileText);
 }
 
-// Options simulate had before issue 7, each refused with what replaced it (before Boost would
-// only say "unrecognised option").
+// Options simulate no longer has, each refused with what replaced it (Boost alone would only
+// say "unrecognised option").
 void RefuseRemovedSimulateOptions(const std::vector<std::string>& args) {
   for (const auto& a : args) {
     const std::string name = a.substr(0, a.find('='));
@@ -76,8 +76,8 @@ void RefuseRemovedSimulateOptions(const std::vector<std::string>& args) {
 }
 
 // The measured input's reader profile, without reading a profile file (that is read with the
-// input); `--profile FILE` (the option's meaning before issue 7) is answered with the option
-// that now takes the file.
+// input); `--profile FILE` (the option's earlier meaning) is answered with the option that now
+// takes the file.
 void SimulateReaderProfile(const po::variables_map& vm, SimulateOptions& o) {
   if (vm.count("profile") && !vm.count("profile-file")) {
     const auto name = vm["profile"].as<std::string>();
