@@ -108,3 +108,5 @@ target_compile_definitions(absent_channel_test PRIVATE TRACKWAVE_EXE="$<TARGET_F
 
 # The command line's presentation layer (src/cli/present/): CSV quoting, tables, --format.
 trackwave_test(cli_present_test SOURCES cli/present_test.cpp LIBS trackwave_cli_present)
+# The commands' ParseX on their own: no binary, no database.
+trackwave_test(cli_parse_test SOURCES cli/parse_test.cpp LIBS trackwave_cli)

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common.hpp"
+#include "present/format.hpp"
 #include "trackwave/app/align.hpp"
 #include "trackwave/core/error.hpp"
 
@@ -37,10 +38,10 @@ int RunAlign(const std::vector<std::string>& args, Context& ctx) {
       "search-m", po::value<double>()->default_value(defaults.search_m), "a window searches +- this around its neighbour [m]")(
       "max-offset-m", po::value<double>()->default_value(defaults.max_offset_m), "largest offset searched [m]")(
       "min-correlation", po::value<double>()->default_value(defaults.min_correlation),
-      "refuse (and drop windows) below this normalised correlation")(
-      "format", po::value<std::string>()->default_value("table"), "output: table or json");
+      "refuse (and drop windows) below this normalised correlation");
+  present::AddFormatOption(opts, present::Summary());
   auto vm = ParseArgs(spec, args, opts, nullptr, ctx);
-  const auto format = CheckFormat(vm["format"].as<std::string>(), {"table", "json"});
+  const auto format = std::string(present::ToString(present::FormatFromArgs(vm, present::Summary())));
   compare::AlignmentOptions o;
   o.window_m = vm["window-m"].as<double>();
   o.step_m = vm["step-m"].as<double>();

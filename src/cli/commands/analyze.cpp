@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 
 #include "common.hpp"
+#include "present/format.hpp"
+#include "options/model.hpp"
 #include "present/findings.hpp"
 #include "trackwave/app/analyse.hpp"
 #include "trackwave/app/ingest.hpp"
@@ -139,11 +141,11 @@ int RunAnalyze(const std::vector<std::string>& args, Context& ctx) {
       "response-band", po::value<std::string>(), "model input band MIN:MAX [m] for every output (default: the run's range within 1.5-200 m; the wheel-rail outputs from 3 m and from speed / 20 Hz, the wheel forces' low-pass of EN 14363)")(
       "travel", po::value<std::string>(), "direction the scored trains run: increasing or decreasing (default: the run's)")(
       "allowable-ms2", po::value<double>()->default_value(1.0), "allowable vertical carbody acceleration [m/s^2]")(
-      "allowable-lateral-ms2", po::value<double>()->default_value(0.6, "0.6"), "allowable lateral carbody acceleration [m/s^2]")(
-      "format", po::value<std::string>()->default_value("table"), "output: table or json");
+      "allowable-lateral-ms2", po::value<double>()->default_value(0.6, "0.6"), "allowable lateral carbody acceleration [m/s^2]");
+  present::AddFormatOption(opts, present::Summary());
   AddAnalysisOptions(opts);
   auto vm = ParseArgs(spec, args, opts, nullptr, ctx);
-  const auto format = CheckFormat(vm["format"].as<std::string>(), {"table", "json"});
+  const auto format = std::string(present::ToString(present::FormatFromArgs(vm, present::Summary())));
   if (vm.count("thresholds") && vm.count("threshold-table"))
     throw UsageError("--thresholds and --threshold-table: give one of them");
   if (vm.count("run") == vm.count("all")) throw UsageError("give --run ID (one or more) or --all");
@@ -161,17 +163,10 @@ int RunAnalyze(const std::vector<std::string>& args, Context& ctx) {
     if (rreq.engine != "frf" && rreq.engine != "time" && rreq.engine != "auto")
       throw UsageError(fmt::format("--engine {}: expected frf, time or auto", rreq.engine));
     if (vm.count("response-band")) {
-      rreq.response_band = vm["response-band"].as<std::string>();
-      try {
-        dsp::ParseBand(*rreq.response_band, Channel::kLlLeft);
-      } catch (const ConfigError& e) {
-        throw UsageError(std::string("--response-band: ") + e.what());
-      }
+      rreq.response_band = ResponseBandOption(vm["response-band"].as<std::string>());
     }
     if (vm.count("travel")) {
-      rreq.travel = vm["travel"].as<std::string>();
-      if (*rreq.travel != "increasing" && *rreq.travel != "decreasing")
-        throw UsageError(fmt::format("--travel {}: expected increasing or decreasing", *rreq.travel));
+      rreq.travel = TravelOption(vm["travel"].as<std::string>());
     }
     rreq.allowable_z_ms2 = vm["allowable-ms2"].as<double>();
     rreq.allowable_y_ms2 = vm["allowable-lateral-ms2"].as<double>();

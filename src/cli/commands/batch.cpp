@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "common.hpp"
+#include "present/format.hpp"
 #include "trackwave/core/trace.hpp"
 #include "trackwave/app/batch.hpp"
 #include "trackwave/app/lock.hpp"
@@ -92,13 +93,13 @@ int RunBatch(const std::vector<std::string>& args, Context& ctx) {
       "vehicle", po::value<std::string>(), "vehicle file: also score each run by the predicted carbody response")(
       "report-dir", po::value<std::string>(), "write each new run's HTML report here (created if absent)")(
       "summary", po::value<std::string>(), "also write the summary as JSON to this file")(
-      "wait", "wait for another batch on the same database to finish instead of exiting with status 3")(
-      "format", po::value<std::string>()->default_value("table"), "summary on stdout: table or json");
+      "wait", "wait for another batch on the same database to finish instead of exiting with status 3");
+  present::AddFormatOption(opts, present::SummaryBesideFile());
   AddAnalysisOptions(opts);
   auto vm = ParseArgs(spec, args, opts, nullptr, ctx);
 
   // Every option is checked before anything is opened.
-  const auto format = CheckFormat(vm["format"].as<std::string>(), {"table", "json"});
+  const auto format = std::string(present::ToString(present::FormatFromArgs(vm, present::SummaryBesideFile())));
   if (vm.count("profile") && vm.count("profile-map")) throw UsageError("--profile and --profile-map: give one of them");
   app::BatchOptions options;
   options.inbox = vm["inbox"].as<std::string>();

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common.hpp"
+#include "present/format.hpp"
 #include "trackwave/app/align.hpp"
 #include "trackwave/app/formats.hpp"
 #include "trackwave/app/ingest.hpp"
@@ -55,14 +56,14 @@ int RunIngest(const std::vector<std::string>& args, Context& ctx) {
       "speed-unit", po::value<std::string>(), "unit of the files' speed channel, km/h or m/s (overrides the profile's; confirms it)")(
       "line-speeds", po::value<std::string>(), "line-speed CSV (from_m,to_m,speed_kmh): the speed channel's unit is checked against it")(
       "line-speed-kmh", po::value<double>(), "one line speed [km/h]: the speed channel's unit is checked against it")(
-      "align", "align each new run onto its reference run (the earliest of its line and track)")(
-      "format", po::value<std::string>()->default_value("table"), "output: table or json");
+      "align", "align each new run onto its reference run (the earliest of its line and track)");
+  present::AddFormatOption(opts, present::Summary());
   AddProfileOptions(opts, "recognised from each file's header, as batch does");
   AddReferenceSpectrumOption(opts);
   po::positional_options_description pos;
   pos.add("files", -1);
   auto vm = ParseArgs(spec, args, opts, &pos, ctx);
-  const auto format = CheckFormat(vm["format"].as<std::string>(), {"table", "json"});
+  const auto format = std::string(present::ToString(present::FormatFromArgs(vm, present::Summary())));
   // Without --profile/--profile-file each file's profile is recognised from its header
   // (FileProfile: as batch, psd, filter and simulate --input do).
   const bool recognise = RecognisesProfile(vm);

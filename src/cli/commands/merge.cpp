@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common.hpp"
+#include "present/format.hpp"
 #include "trackwave/app/lock.hpp"
 #include "trackwave/app/merge.hpp"
 #include "trackwave/store/database.hpp"
@@ -17,12 +18,12 @@ int RunMerge(const std::vector<std::string>& args, Context& ctx) {
                          "trackwave merge --into network.db line_a.db line_b.db"};
   po::options_description opts("Options");
   opts.add_options()("into", po::value<std::string>()->required(), "database merged into (created if absent)")(
-      "sources", po::value<std::vector<std::string>>(), "databases to merge")(
-      "format", po::value<std::string>()->default_value("table"), "output: table or json");
+      "sources", po::value<std::vector<std::string>>(), "databases to merge");
+  present::AddFormatOption(opts, present::Summary());
   po::positional_options_description pos;
   pos.add("sources", -1);
   auto vm = ParseArgs(spec, args, opts, &pos, ctx);
-  const auto format = CheckFormat(vm["format"].as<std::string>(), {"table", "json"});
+  const auto format = std::string(present::ToString(present::FormatFromArgs(vm, present::Summary())));
   // Positional: "--sources is required" would name an option nobody types.
   if (!vm.count("sources")) throw UsageError("merge: give the databases to merge after --into DB: trackwave merge --into DB DB...");
   const auto target = vm["into"].as<std::string>();

@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "common.hpp"
+#include "present/format.hpp"
 #include "trackwave/app/psd.hpp"
 #include "trackwave/store/database.hpp"
 #include "trackwave/core/error.hpp"
@@ -42,12 +43,12 @@ int RunPsd(const std::vector<std::string>& args, Context& ctx) {
   opts.add_options()("channel", po::value<std::string>()->required(), "channel, e.g. ll_left")(
       "segment-m", po::value<double>()->default_value(400.0), "Welch window length [m]")(
       "overlap", po::value<double>()->default_value(0.5), "window overlap fraction, 0 <= overlap < 1")(
-      "store", "store the PSD with the run (--run ID --db DB) in the psd table")(
-      "format", po::value<std::string>()->default_value("csv"), "output: csv or json");
+      "store", "store the PSD with the run (--run ID --db DB) in the psd table");
+  present::AddFormatOption(opts, present::Series());
   po::positional_options_description pos;
   pos.add("file", 1);
   auto vm = ParseArgs(spec, args, opts, &pos, ctx);
-  const auto format = CheckFormat(vm["format"].as<std::string>(), {"csv", "json"});
+  const auto format = std::string(present::ToString(present::FormatFromArgs(vm, present::Series())));
   const Channel ch = ParseChannelOption(vm["channel"].as<std::string>());
   const double overlap = vm["overlap"].as<double>();
   if (!(overlap >= 0 && overlap < 1)) throw UsageError(fmt::format("--overlap {}: expected 0 <= overlap < 1", overlap));
@@ -115,12 +116,12 @@ int RunFilter(const std::vector<std::string>& args, Context& ctx) {
       "order", po::value<int>()->default_value(4), "Butterworth order of each band edge")(
       "filter-response", po::value<std::string>()->default_value("single"),
       "single (Butterworth gain, -3 dB at the band edges) or squared (gain squared, as SciPy's sosfiltfilt)")(
-      "out", po::value<std::string>()->required(), "output CSV: chainage_m, raw and filtered values")(
-      "format", po::value<std::string>()->default_value("table"), "summary on stdout: table or json");
+      "out", po::value<std::string>()->required(), "output CSV: chainage_m, raw and filtered values");
+  present::AddFormatOption(opts, present::SummaryBesideFile());
   po::positional_options_description pos;
   pos.add("file", 1);
   auto vm = ParseArgs(spec, args, opts, &pos, ctx);
-  const auto format = CheckFormat(vm["format"].as<std::string>(), {"table", "json"});
+  const auto format = std::string(present::ToString(present::FormatFromArgs(vm, present::SummaryBesideFile())));
   const Channel ch = ParseChannelOption(vm["channel"].as<std::string>());
   dsp::Band band;
   try {
@@ -191,10 +192,10 @@ int RunSpectrum(const std::vector<std::string>& args, Context& ctx) {
   po::options_description opts("Options");
   opts.add_options()("model", po::value<std::string>(), "spectrum model name (--list shows them)")(
       "list", "list the models with their sources")("points", po::value<int>()->default_value(200),
-                                                     "log-spaced points over the model's wavelength range")(
-      "format", po::value<std::string>()->default_value("csv"), "output: csv or json");
+                                                     "log-spaced points over the model's wavelength range");
+  present::AddFormatOption(opts, present::Series());
   auto vm = ParseArgs(spec, args, opts, nullptr, ctx);
-  const auto format = CheckFormat(vm["format"].as<std::string>(), {"csv", "json"});
+  const auto format = std::string(present::ToString(present::FormatFromArgs(vm, present::Series())));
   if (vm.count("list")) {
     for (const auto& m : dsp::SpectrumModels())
       ctx.out << fmt::format("{:<26} {:<15} {} [{}]\n", m.name,
@@ -239,10 +240,10 @@ int RunGenerate(const std::vector<std::string>& args, Context& ctx) {
       "channel", po::value<std::string>()->default_value("ll_left"), "column to write")(
       "spacing-m", po::value<double>()->default_value(0.25), "sample spacing [m]")(
       "start-m", po::value<double>()->default_value(0.0), "chainage of the first sample [m]")(
-      "out", po::value<std::string>()->required(), "output trackwave-csv file")(
-      "format", po::value<std::string>()->default_value("table"), "summary on stdout: table or json");
+      "out", po::value<std::string>()->required(), "output trackwave-csv file");
+  present::AddFormatOption(opts, present::SummaryBesideFile());
   auto vm = ParseArgs(spec, args, opts, nullptr, ctx);
-  const auto format = CheckFormat(vm["format"].as<std::string>(), {"table", "json"});
+  const auto format = std::string(present::ToString(present::FormatFromArgs(vm, present::SummaryBesideFile())));
   const dsp::SpectrumModel* model;
   try {
     model = &dsp::FindSpectrumModel(vm["model"].as<std::string>());

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common.hpp"
+#include "present/format.hpp"
 #include "trackwave/core/numbers.hpp"
 #include "trackwave/app/trend.hpp"
 #include "trackwave/core/date.hpp"
@@ -63,10 +64,10 @@ int RunTrend(const std::vector<std::string>& args, Context& ctx) {
       "section-m", po::value<double>()->default_value(200.0), "section length on aligned chainage [m]")(
       "metric", po::value<std::string>()->default_value("long_wave_peak_mm"),
       "long_wave_peak_mm, d1_std_mm, d2_std_mm, d3_std_mm, carbody_acc_z_ms2 or carbody_acc_y_ms2")(
-      "all", "table: every section (default: those at 80 % of the limit or projected to reach it within 5 years)")(
-      "format", po::value<std::string>()->default_value("table"), "output: table, csv or json");
+      "all", "table: every section (default: those at 80 % of the limit or projected to reach it within 5 years)");
+  present::AddFormatOption(opts, present::Listing());
   auto vm = ParseArgs(spec, args, opts, nullptr, ctx);
-  const auto format = CheckFormat(vm["format"].as<std::string>(), {"table", "csv", "json"});
+  const auto format = std::string(present::ToString(present::FormatFromArgs(vm, present::Listing())));
   app::TrendRequest req;
   req.line = vm["line"].as<std::string>();
   if (vm.count("track")) req.track = vm["track"].as<std::string>();

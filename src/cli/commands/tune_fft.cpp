@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common.hpp"
+#include "present/format.hpp"
 #include "trackwave/app/fft_wisdom.hpp"
 
 namespace trackwave::cli {
@@ -35,10 +36,10 @@ int RunTuneFft(const std::vector<std::string>& args, Context& ctx) {
                      "wisdom file written (default $TRACKWAVE_FFT_WISDOM, else $XDG_CACHE_HOME or ~/.cache "
                      "/trackwave/fftw-wisdom)")(
       "size", po::value<std::vector<long long>>()->composing(),
-      "a further transform size to tune (repeatable)")(
-      "format", po::value<std::string>()->default_value("table"), "output: table or json");
+      "a further transform size to tune (repeatable)");
+  present::AddFormatOption(opts, present::Summary());
   auto vm = ParseArgs(spec, args, opts, nullptr, ctx);
-  const auto format = CheckFormat(vm["format"].as<std::string>(), {"table", "json"});
+  const auto format = std::string(present::ToString(present::FormatFromArgs(vm, present::Summary())));
   std::string path;
   if (vm.count("wisdom")) path = vm["wisdom"].as<std::string>();
   else if (default_path) path = *default_path;

@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The analysis options shared by analyze and batch.
+// The analysis options shared by analyze and batch (and --reference-spectrum, ingest's too).
 #include <fmt/format.h>
 
 #include <nlohmann/json.hpp>
 
 #include "common.hpp"
+#include "options/speed.hpp"
 #include "trackwave/app/analyse.hpp"
 #include "trackwave/app/ingest.hpp"
 #include "trackwave/core/error.hpp"
@@ -72,9 +73,7 @@ scoring::SpeedSource LineSpeedFromArgs(const po::variables_map& vm) {
     throw UsageError("--line-speeds and --line-speed-kmh: give one of them");
   scoring::SpeedSource out;
   if (vm.count("line-speed-kmh")) {
-    const double v = vm["line-speed-kmh"].as<double>();
-    if (!(v > 0 && v < 1000)) throw UsageError(fmt::format("--line-speed-kmh {}: expected 0 < v < 1000", v));
-    out.fixed_speed_ms = units::KmhToMs(v);
+    out.fixed_speed_ms = units::KmhToMs(CheckSpeedKmh(vm["line-speed-kmh"].as<double>(), "--line-speed-kmh"));
   }
   if (vm.count("line-speeds")) out.line_speeds = scoring::LoadLineSpeedCsv(vm["line-speeds"].as<std::string>());
   return out;
@@ -96,9 +95,7 @@ app::AnalysisRequest AnalysisRequestFromArgs(const po::variables_map& vm) {
     }
   }
   if (vm.count("line-speed-kmh")) {
-    const double v = vm["line-speed-kmh"].as<double>();
-    if (!(v > 0 && v < 1000)) throw UsageError(fmt::format("--line-speed-kmh {}: expected 0 < v < 1000", v));
-    request.line_speed_kmh = v;
+    request.line_speed_kmh = CheckSpeedKmh(vm["line-speed-kmh"].as<double>(), "--line-speed-kmh");
   }
   if (vm.count("line-speeds")) request.line_speeds_file = vm["line-speeds"].as<std::string>();
   if (vm.count("limits")) request.limits_file = vm["limits"].as<std::string>();
