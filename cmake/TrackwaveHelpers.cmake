@@ -19,7 +19,8 @@ function(trackwave_module name)
 endfunction()
 
 # trackwave_layering_rules(FILE): writes, for each module, the modules it may include (itself and
-# all it links, directly or through another module) as `set(allowed_NAME ...)` lines.
+# all it links, directly or through another module) as `set(allowed_NAME ...)` lines, and the
+# modules it links directly (its DEPS) as `set(deps_NAME ...)` lines.
 function(trackwave_layering_rules file)
   get_property(modules GLOBAL PROPERTY TRACKWAVE_MODULES)
   set(text "set(modules ${modules})\n")
@@ -36,7 +37,8 @@ function(trackwave_layering_rules file)
         endif()
       endforeach()
     endwhile()
-    string(APPEND text "set(allowed_${m} ${allowed})\n")
+    get_property(direct GLOBAL PROPERTY TRACKWAVE_MODULE_DEPS_${m})
+    string(APPEND text "set(allowed_${m} ${allowed})\nset(deps_${m} ${direct})\n")
   endforeach()
   file(WRITE ${file} "${text}")
 endfunction()

@@ -77,6 +77,16 @@ add_test(NAME Layering.AnIncludeAgainstTheLayersIsRefused
           -DRULES=${PROJECT_BINARY_DIR}/layering_rules.cmake -P ${PROJECT_SOURCE_DIR}/cmake/CheckLayering.cmake)
 set_tests_properties(Layering.AnIncludeAgainstTheLayersIsRefused PROPERTIES
   PASS_REGULAR_EXPRESSION "src/dsp/bad.cpp: module dsp includes trackwave/store/")
+# docs/architecture.md's module table and layer order against the DEPS of src/CMakeLists.txt; and
+# a doc that gets one dependency wrong (tests/data/layering/architecture_wrong.md), refused.
+add_test(NAME Layering.TheArchitectureDocMatchesTheModuleDependencies
+  COMMAND ${CMAKE_COMMAND} -DDOC=${PROJECT_SOURCE_DIR}/docs/architecture.md -DRULES=${PROJECT_BINARY_DIR}/layering_rules.cmake
+          -P ${PROJECT_SOURCE_DIR}/cmake/CheckArchitectureDoc.cmake)
+add_test(NAME Layering.AnArchitectureDocThatDisagreesIsRefused
+  COMMAND ${CMAKE_COMMAND} -DDOC=${PROJECT_SOURCE_DIR}/tests/data/layering/architecture_wrong.md
+          -DRULES=${PROJECT_BINARY_DIR}/layering_rules.cmake -P ${PROJECT_SOURCE_DIR}/cmake/CheckArchitectureDoc.cmake)
+set_tests_properties(Layering.AnArchitectureDocThatDisagreesIsRefused PROPERTIES
+  PASS_REGULAR_EXPRESSION "module io: the table says it links \\[core, dsp\\], CMake's DEPS say \\[core\\].*layer order: params comes before vtsdm")
 # Output plausibility: what analyze, sections and report say about a run.
 trackwave_test(output_plausibility_test SOURCES cli/output_plausibility_test.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(output_plausibility_test trackwave)

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "trackwave/core/trace.hpp"
 #include "trackwave/app/batch.hpp"
+#include "trackwave/app/item_policy.hpp"
 
 #include <fcntl.h>
 #include <fmt/format.h>
@@ -71,10 +72,7 @@ std::string TrackKey(const std::string& line, const std::string& track) {
   return line.empty() ? std::string() : line + '\n' + track;
 }
 
-bool IsFileError(const std::exception& e) {
-  return dynamic_cast<const InputError*>(&e) || dynamic_cast<const ConfigError*>(&e) ||
-         dynamic_cast<const NumericalError*>(&e);
-}
+bool IsFileError(const std::exception& e) { return IsItemError(e); }  // the policy of every command
 
 // Renames `from` to `to` unless `to` exists (RENAME_NOREPLACE: atomic, so nothing is ever
 // replaced); on a file system without it, checks first (the batch lock keeps other batches out).

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "trackwave/app/response.hpp"
+#include "trackwave/app/item_policy.hpp"
 
 #include <fmt/format.h>
 
@@ -107,11 +108,8 @@ std::vector<RunScore> ScoreRuns(store::Database& db, const std::vector<long long
       tx.Commit();
       s.analysis = std::move(a);
       s.response = std::move(r);
-    } catch (const InputError& e) {
-      s.error = e.what();
-    } catch (const ConfigError& e) {
-      s.error = e.what();
-    } catch (const NumericalError& e) {
+    } catch (const std::exception& e) {
+      if (!IsItemError(e)) throw;  // a database problem concerns every run
       s.error = e.what();
     }
     out.push_back(std::move(s));

@@ -13,6 +13,7 @@
 #include "trackwave/app/analyse.hpp"
 #include "trackwave/app/fft_wisdom.hpp"
 #include "trackwave/app/ingest.hpp"
+#include "trackwave/app/item_policy.hpp"
 #include "trackwave/app/psd.hpp"
 #include "trackwave/app/tables.hpp"
 #include "trackwave/core/error.hpp"
@@ -255,3 +256,13 @@ TEST_F(App, WriteTransactionStoresAllOrNothing) {
 
 }  // namespace
 }  // namespace trackwave::app
+
+// The per-item error policy (app/item_policy.hpp): an item's data, configuration or computation
+// skips the item; a database problem or anything else stops the command.
+TEST(ItemPolicy, AnItemsDataConfigurationOrComputationSkipsItADatabaseProblemStops) {
+  EXPECT_TRUE(trackwave::app::IsItemError(trackwave::InputError("bad row")));
+  EXPECT_TRUE(trackwave::app::IsItemError(trackwave::ConfigError("no threshold row for 420 km/h")));
+  EXPECT_TRUE(trackwave::app::IsItemError(trackwave::NumericalError("not converged")));
+  EXPECT_FALSE(trackwave::app::IsItemError(trackwave::StorageError("disk full")));
+  EXPECT_FALSE(trackwave::app::IsItemError(std::runtime_error("a bug")));
+}

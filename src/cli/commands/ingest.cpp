@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common.hpp"
+#include "trackwave/app/item_policy.hpp"
 #include "present/format.hpp"
 #include "trackwave/app/align.hpp"
 #include "trackwave/app/formats.hpp"
@@ -155,9 +156,9 @@ int RunIngest(const std::vector<std::string>& args, Context& ctx) {
       for (const auto& w : warnings) ctx.err << fmt::format("trackwave: warning: {}: {}\n", file, w);
       if (vm.count("align")) item["alignment"] = AlignNewRun(db, id, format == "table", ctx);
     } catch (const std::exception& e) {
-      // A bad file is reported and skipped; the others go on. Storage and configuration
-      // problems concern every file: those stop the command.
-      if (!dynamic_cast<const InputError*>(&e) && !dynamic_cast<const NumericalError*>(&e)) throw;
+      // A bad file is reported and skipped; the others go on. A database problem concerns
+      // every file: it stops the command (app::IsItemError).
+      if (!app::IsItemError(e)) throw;
       ++failures;
       ctx.ProgressDone();
       const std::string msg = how.Explain(file, e.what());

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common.hpp"
+#include "trackwave/app/item_policy.hpp"
 #include "present/format.hpp"
 #include "trackwave/app/lock.hpp"
 #include "trackwave/app/merge.hpp"
@@ -43,8 +44,19 @@ int RunMerge(const std::vector<std::string>& args, Context& ctx) {
   store::CreatingDatabase opened(target);
   store::Database& db = opened.db();
   nlohmann::json report = nlohmann::json::array();
+  int failures = 0;
   for (const auto& source : sources) {
-    const auto n = app::MergeDatabase(db, source);
+    store::MergeCounts n;
+    try {
+      n = app::MergeDatabase(db, source);  // one transaction: all of the source or nothing
+    } catch (const std::exception& e) {
+      // A source that fails is reported and skipped; the others are merged (app::IsItemError).
+      if (!app::IsItemError(e)) throw;
+      ++failures;
+      ctx.err << fmt::format("trackwave: error: {}: {}\n", source, e.what());
+      report.push_back({{"source", source}, {"error", e.what()}});
+      continue;
+    }
     report.push_back({{"source", source}, {"runs_added", n.runs_added}, {"runs_present", n.runs_present},
                       {"threshold_tables_added", n.threshold_tables_added},
                       {"limit_tables_added", n.limit_tables_added},
@@ -59,9 +71,9 @@ int RunMerge(const std::vector<std::string>& args, Context& ctx) {
       ctx.err << fmt::format("trackwave: warning: {}: table {} not merged (this trackwave cannot place its rows)\n",
                              source, t);
   }
-  opened.Keep();
+  if (failures < static_cast<int>(sources.size())) opened.Keep();
   if (format == "json") ctx.out << nlohmann::json{{"database", db.path()}, {"sources", report}}.dump(2) << "\n";
-  return 0;
+  return failures ? 1 : 0;
 }
 
 }  // namespace trackwave::cli
