@@ -9,6 +9,8 @@
 
 #include "commands/vtsdm.hpp"
 #include "common.hpp"
+#include "options/model.hpp"
+#include "options/speed.hpp"
 #include "options/vehicle_track.hpp"
 #include "present/simulate.hpp"
 #include "trackwave/app/simulate.hpp"
@@ -130,18 +132,9 @@ void ParseSimulateInput(const po::variables_map& vm, SimulateOptions& o) {
 // --response-band and --travel of a measured input.
 response::InputOptions ParseInputOptions(const po::variables_map& vm) {
   response::InputOptions input;
-  if (vm.count("response-band")) {
-    try {
-      input.band = dsp::ParseBand(vm["response-band"].as<std::string>(), Channel::kLlLeft);
-    } catch (const ConfigError& e) {
-      throw UsageError(std::string("--response-band: ") + e.what());
-    }
-  }
-  if (vm.count("travel")) {
-    const auto t = vm["travel"].as<std::string>();
-    if (t != "increasing" && t != "decreasing") throw UsageError(fmt::format("--travel {}: expected increasing or decreasing", t));
-    input.travel = response::ParseTravel(t);
-  }
+  if (vm.count("response-band"))
+    input.band = dsp::ParseBand(ResponseBandOption(vm["response-band"].as<std::string>()), Channel::kLlLeft);
+  if (vm.count("travel")) input.travel = response::ParseTravel(TravelOption(vm["travel"].as<std::string>()));
   return input;
 }
 
@@ -163,9 +156,7 @@ SimulateOptions ParseSimulate(const std::vector<std::string>& args, Context& ctx
     throw UsageError(fmt::format("--section-m {}: expected 0 < length <= 10000 m", o.section_m));
   if (!is_sine && !vm["direction"].defaulted())
     throw UsageError("--direction: for --sine only (a measured input drives both directions)");
-  o.speed_kmh = vm["speed"].as<double>();
-  if (!(o.speed_kmh > 0 && o.speed_kmh < 1000))
-    throw UsageError(fmt::format("--speed {}: expected 0 < speed < 1000 km/h", o.speed_kmh));
+  o.speed_kmh = CheckSpeedKmh(vm["speed"].as<double>(), "--speed", "speed", " km/h");
   if (is_sine) ParseSine(vm["sine"].as<std::string>(), vm["direction"].as<std::string>(), o);
   o.input_options = ParseInputOptions(vm);
   o.vehicle_file = vm["vehicle"].as<std::string>();
