@@ -9,7 +9,9 @@
 #include <optional>
 
 #include "common.hpp"
+#include "present/csv.hpp"
 #include "present/format.hpp"
+#include "present/numbers.hpp"
 #include "trackwave/app/psd.hpp"
 #include "trackwave/store/database.hpp"
 #include "trackwave/core/error.hpp"
@@ -86,10 +88,11 @@ int RunPsd(const std::vector<std::string>& args, Context& ctx) {
   const double unit = Info(ch).si_per_edge_unit;  // density scales with unit^2
   const std::string col = Info(ch).quantity == Quantity::kLength ? "psd_mm2_per_cpm" : "psd_edge2_per_cpm";
   if (format == "csv") {
-    ctx.out << "frequency_cpm,wavelength_m," << col << "\n";
+    present::CsvWriter csv(ctx.out);
+    csv.Row({"frequency_cpm", "wavelength_m", col});
     for (std::size_t k = 1; k < p.frequency_cpm.size(); ++k)
-      ctx.out << fmt::format("{:.15g},{:.15g},{:.15g}\n", p.frequency_cpm[k], 1.0 / p.frequency_cpm[k],
-                             p.density[k] / (unit * unit));
+      csv.Row({present::General(p.frequency_cpm[k], 15), present::General(1.0 / p.frequency_cpm[k], 15),
+               present::General(p.density[k] / (unit * unit), 15)});
   } else {
     nlohmann::json j{{"source", label}, {"profile", how ? nlohmann::json(how->profile.name) : nlohmann::json(nullptr)},
                      {"channel", Info(ch).name}, {"spacing_m", dx}, {"segment_samples", n},
@@ -145,7 +148,8 @@ int RunFilter(const std::vector<std::string>& args, Context& ctx) {
                      label, band.Label(), order,
                      band.response == dsp::FilterResponse::kSquared ? "gain squared (-6 dB at the band edges, as a forward-backward filter)"
                                                                     : "gain once (-3 dB at the band edges)");
-  out << fmt::format("chainage_m,{0}_{1},{0}_{2}_{1}\n", Info(ch).name, unit, band.name);
+  present::CsvWriter csv(out);
+  csv.Row({"chainage_m", fmt::format("{}_{}", Info(ch).name, unit), fmt::format("{}_{}_{}", Info(ch).name, band.name, unit)});
   double peak = 0, peak_at = NAN, sum2 = 0;
   std::size_t count = 0;
   for (const auto& s : rec.segments) {
@@ -154,10 +158,10 @@ int RunFilter(const std::vector<std::string>& args, Context& ctx) {
     for (std::size_t i = 0; i < y.size(); ++i) {
       const double c = s.ChainageAt(i);
       if (std::isnan(y[i])) {
-        out << fmt::format("{:.3f},,\n", c);
+        csv.Row({present::Fixed(c, 3), "", ""});
         continue;
       }
-      out << fmt::format("{:.3f},{:.4f},{:.4f}\n", c, ToEdge(ch, x[i]), ToEdge(ch, y[i]));
+      csv.Row({present::Fixed(c, 3), present::Fixed(ToEdge(ch, x[i]), 4), present::Fixed(ToEdge(ch, y[i]), 4)});
       sum2 += y[i] * y[i];
       ++count;
       if (std::abs(y[i]) > std::abs(peak)) {
@@ -214,13 +218,17 @@ int RunSpectrum(const std::vector<std::string>& args, Context& ctx) {
   if (points < 2 || points > 100000) throw UsageError(fmt::format("--points {}: expected 2 to 100000", points));
   const double f0 = 1.0 / model->max_wavelength_m, f1 = 1.0 / model->min_wavelength_m;
   nlohmann::json rows = nlohmann::json::array();
-  if (format == "csv")
-    ctx.out << fmt::format("# model: {}\n# {}\n# source: {}\nfrequency_cpm,wavelength_m,psd_mm2_per_cpm\n", model->name,
-                           model->description, model->citation);
+  present::CsvWriter csv(ctx.out);
+  if (format == "csv") {
+    csv.Comment("model: " + model->name);
+    csv.Comment(model->description);
+    csv.Comment("source: " + model->citation);
+    csv.Row({"frequency_cpm", "wavelength_m", "psd_mm2_per_cpm"});
+  }
   for (int i = 0; i < points; ++i) {
     const double f = f0 * std::pow(f1 / f0, static_cast<double>(i) / (points - 1));
     const double s = model->Density(f) * 1e6;  // m^2 -> mm^2
-    if (format == "csv") ctx.out << fmt::format("{:.8g},{:.8g},{:.8g}\n", f, 1.0 / f, s);
+    if (format == "csv") csv.Row({present::General(f, 8), present::General(1.0 / f, 8), present::General(s, 8)});
     else rows.push_back({{"frequency_cpm", f}, {"wavelength_m", 1.0 / f}, {"psd_mm2_per_cpm", s}});
   }
   if (format == "json")
@@ -271,8 +279,9 @@ int RunGenerate(const std::vector<std::string>& args, Context& ctx) {
   const double start = vm["start-m"].as<double>();
   out << fmt::format("# generator: trackwave generate, model {}, seed {}\n# wavelength_min_m: {:g}\n# wavelength_max_m: {:g}\n",
                      model->name, vm["seed"].as<unsigned long long>(), model->min_wavelength_m, model->max_wavelength_m);
-  out << "chainage_m," << Info(ch).column << "\n";
-  for (std::size_t i = 0; i < n; ++i) out << fmt::format("{:.2f},{:.4f}\n", start + dx * i, units::MToMm(x[i]));
+  present::CsvWriter csv(out);
+  csv.Row({"chainage_m", Info(ch).column});
+  for (std::size_t i = 0; i < n; ++i) csv.Row({present::Fixed(start + dx * i, 2), present::Fixed(units::MToMm(x[i]), 4)});
   file.Commit();
   double sum2 = 0;
   for (double v : x) sum2 += v * v;

@@ -6,7 +6,9 @@
 #include <nlohmann/json.hpp>
 
 #include "common.hpp"
+#include "present/csv.hpp"
 #include "present/format.hpp"
+#include "present/numbers.hpp"
 #include "trackwave/core/numbers.hpp"
 #include "trackwave/app/trend.hpp"
 #include "trackwave/core/date.hpp"
@@ -85,20 +87,20 @@ int RunTrend(const std::vector<std::string>& args, Context& ctx) {
     ctx.out << TrendJson(t).dump(2) << "\n";
     return 0;
   }
-  auto num = [](double v, const char* f) { return std::isfinite(v) ? fmt::format(fmt::runtime(f), v) : std::string(); };
   if (format == "csv") {
     // in_fit, since_drop and notes were added after the first ten columns (docs/commands.md#trend).
-    ctx.out << "section_start_m,section_end_m,metric,limit,run_id,date,value,rate_per_year,projected_date,status,"
-               "in_fit,since_drop,notes\n";
+    present::CsvWriter csv(ctx.out);
+    csv.Row({"section_start_m", "section_end_m", "metric", "limit", "run_id", "date", "value", "rate_per_year",
+             "projected_date", "status", "in_fit", "since_drop", "notes"});
     for (const auto& s : t.sections) {
       std::string notes;
       for (const auto& n : s.notes) notes += (notes.empty() ? "" : "; ") + n;
       for (std::size_t k = 0; k < s.values.size(); ++k) {
         const auto& v = s.values[k];
-        ctx.out << fmt::format("{:.1f},{:.1f},{},{},{},{},{:.4f},{},{},{},{},{},{}\n", s.section_start_m, s.section_end_m,
-                               s.metric, num(s.limit, "{:g}"), v.run_id, v.date, v.value, num(s.fit.rate_per_year, "{:.4f}"),
-                               s.fit.projected_date.value_or(""), compare::ToString(s.fit.status), k >= s.fit_from ? 1 : 0,
-                               s.drop_date.value_or(""), CsvField(notes));
+        csv.Row({present::Fixed(s.section_start_m, 1), present::Fixed(s.section_end_m, 1), s.metric,
+                 present::Shortest(s.limit), std::to_string(v.run_id), v.date, present::Fixed(v.value, 4),
+                 present::Fixed(s.fit.rate_per_year, 4), s.fit.projected_date.value_or(""),
+                 compare::ToString(s.fit.status), k >= s.fit_from ? "1" : "0", s.drop_date.value_or(""), notes});
       }
     }
     return 0;
