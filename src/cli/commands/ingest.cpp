@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 
 #include "common.hpp"
+#include "trackwave/app/item_policy.hpp"
+#include "present/format.hpp"
 #include "trackwave/app/align.hpp"
 #include "trackwave/app/formats.hpp"
 #include "trackwave/app/ingest.hpp"
@@ -55,14 +57,14 @@ int RunIngest(const std::vector<std::string>& args, Context& ctx) {
       "speed-unit", po::value<std::string>(), "unit of the files' speed channel, km/h or m/s (overrides the profile's; confirms it)")(
       "line-speeds", po::value<std::string>(), "line-speed CSV (from_m,to_m,speed_kmh): the speed channel's unit is checked against it")(
       "line-speed-kmh", po::value<double>(), "one line speed [km/h]: the speed channel's unit is checked against it")(
-      "align", "align each new run onto its reference run (the earliest of its line and track)")(
-      "format", po::value<std::string>()->default_value("table"), "output: table or json");
+      "align", "align each new run onto its reference run (the earliest of its line and track)");
+  present::AddFormatOption(opts, present::Summary());
   AddProfileOptions(opts, "recognised from each file's header, as batch does");
   AddReferenceSpectrumOption(opts);
   po::positional_options_description pos;
   pos.add("files", -1);
   auto vm = ParseArgs(spec, args, opts, &pos, ctx);
-  const auto format = CheckFormat(vm["format"].as<std::string>(), {"table", "json"});
+  const auto format = std::string(present::ToString(present::FormatFromArgs(vm, present::Summary())));
   // Without --profile/--profile-file each file's profile is recognised from its header
   // (FileProfile: as batch, psd, filter and simulate --input do).
   const bool recognise = RecognisesProfile(vm);
@@ -154,9 +156,9 @@ int RunIngest(const std::vector<std::string>& args, Context& ctx) {
       for (const auto& w : warnings) ctx.err << fmt::format("trackwave: warning: {}: {}\n", file, w);
       if (vm.count("align")) item["alignment"] = AlignNewRun(db, id, format == "table", ctx);
     } catch (const std::exception& e) {
-      // A bad file is reported and skipped; the others go on. Storage and configuration
-      // problems concern every file: those stop the command.
-      if (!dynamic_cast<const InputError*>(&e) && !dynamic_cast<const NumericalError*>(&e)) throw;
+      // A bad file is reported and skipped; the others go on. A database problem concerns
+      // every file: it stops the command (app::IsItemError).
+      if (!app::IsItemError(e)) throw;
       ++failures;
       ctx.ProgressDone();
       const std::string msg = how.Explain(file, e.what());

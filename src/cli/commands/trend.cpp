@@ -6,6 +6,9 @@
 #include <nlohmann/json.hpp>
 
 #include "common.hpp"
+#include "present/csv.hpp"
+#include "present/format.hpp"
+#include "present/numbers.hpp"
 #include "trackwave/core/numbers.hpp"
 #include "trackwave/app/trend.hpp"
 #include "trackwave/core/date.hpp"
@@ -63,10 +66,10 @@ int RunTrend(const std::vector<std::string>& args, Context& ctx) {
       "section-m", po::value<double>()->default_value(200.0), "section length on aligned chainage [m]")(
       "metric", po::value<std::string>()->default_value("long_wave_peak_mm"),
       "long_wave_peak_mm, d1_std_mm, d2_std_mm, d3_std_mm, carbody_acc_z_ms2 or carbody_acc_y_ms2")(
-      "all", "table: every section (default: those at 80 % of the limit or projected to reach it within 5 years)")(
-      "format", po::value<std::string>()->default_value("table"), "output: table, csv or json");
+      "all", "table: every section (default: those at 80 % of the limit or projected to reach it within 5 years)");
+  present::AddFormatOption(opts, present::Listing());
   auto vm = ParseArgs(spec, args, opts, nullptr, ctx);
-  const auto format = CheckFormat(vm["format"].as<std::string>(), {"table", "csv", "json"});
+  const auto format = std::string(present::ToString(present::FormatFromArgs(vm, present::Listing())));
   app::TrendRequest req;
   req.line = vm["line"].as<std::string>();
   if (vm.count("track")) req.track = vm["track"].as<std::string>();
@@ -84,20 +87,20 @@ int RunTrend(const std::vector<std::string>& args, Context& ctx) {
     ctx.out << TrendJson(t).dump(2) << "\n";
     return 0;
   }
-  auto num = [](double v, const char* f) { return std::isfinite(v) ? fmt::format(fmt::runtime(f), v) : std::string(); };
   if (format == "csv") {
     // in_fit, since_drop and notes were added after the first ten columns (docs/commands.md#trend).
-    ctx.out << "section_start_m,section_end_m,metric,limit,run_id,date,value,rate_per_year,projected_date,status,"
-               "in_fit,since_drop,notes\n";
+    present::CsvWriter csv(ctx.out);
+    csv.Row({"section_start_m", "section_end_m", "metric", "limit", "run_id", "date", "value", "rate_per_year",
+             "projected_date", "status", "in_fit", "since_drop", "notes"});
     for (const auto& s : t.sections) {
       std::string notes;
       for (const auto& n : s.notes) notes += (notes.empty() ? "" : "; ") + n;
       for (std::size_t k = 0; k < s.values.size(); ++k) {
         const auto& v = s.values[k];
-        ctx.out << fmt::format("{:.1f},{:.1f},{},{},{},{},{:.4f},{},{},{},{},{},{}\n", s.section_start_m, s.section_end_m,
-                               s.metric, num(s.limit, "{:g}"), v.run_id, v.date, v.value, num(s.fit.rate_per_year, "{:.4f}"),
-                               s.fit.projected_date.value_or(""), compare::ToString(s.fit.status), k >= s.fit_from ? 1 : 0,
-                               s.drop_date.value_or(""), CsvField(notes));
+        csv.Row({present::Fixed(s.section_start_m, 1), present::Fixed(s.section_end_m, 1), s.metric,
+                 present::Shortest(s.limit), std::to_string(v.run_id), v.date, present::Fixed(v.value, 4),
+                 present::Fixed(s.fit.rate_per_year, 4), s.fit.projected_date.value_or(""),
+                 compare::ToString(s.fit.status), k >= s.fit_from ? "1" : "0", s.drop_date.value_or(""), notes});
       }
     }
     return 0;
