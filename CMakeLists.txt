@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 cmake_minimum_required(VERSION 3.20)
 project(trackwave VERSION 0.1.0 LANGUAGES CXX)
 
@@ -59,6 +60,7 @@ if(TRACKWAVE_BENCHMARKS)
   add_subdirectory(tools/bench)
 endif()
 add_subdirectory(tools)
+include(cmake/Packaging.cmake)
 if(TRACKWAVE_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # cmake -DSOURCE_DIR=DIR -DRULES=FILE -P CheckLayering.cmake
 # The layering of docs/architecture.md, checked: every `#include "trackwave/X/..."` in a module's
 # sources (src/M) and headers (include/trackwave/M) names M itself or a module M links, directly

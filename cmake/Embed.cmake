@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # trackwave_embed(GLOB pattern OUTPUT file HEADER header TYPE type FUNCTION fn DELIM d NAME_WE on|off)
 # Generates a C++ source defining `const std::vector<TYPE>& FUNCTION()` whose entries are
 # {file name, file text} for every file matching the glob, in order, so the binary needs no

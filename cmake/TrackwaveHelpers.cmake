@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # trackwave_module(NAME SOURCES... DEPS ...): one library per module, aliased trackwave::NAME.
 # The dependency list is the layering rule (docs/architecture.md): a module may link only the
 # modules below it.

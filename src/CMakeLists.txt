@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Modules, lowest layer first. Each links only the layers below it (docs/architecture.md).
 configure_file(core/version.cpp.in ${PROJECT_BINARY_DIR}/generated/version.cpp @ONLY)
 trackwave_module(core

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # The main job on the bundled sample data: set up, ingest both sample recordings, analyse them
 # against the paper's Table 3 and the example defect limits, and print what was found.
 #   tools/demo.sh [DB]      (default: build/demo.db, recreated each time)

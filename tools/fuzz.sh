@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # tools/fuzz.sh HARNESS SECONDS [libFuzzer options...]
 # Builds the libFuzzer harness (clang, ASan + UBSan) in build-fuzz/ and runs it for SECONDS,
 # seeded from the sample data and the bad-input corpus (tests/data/bad/), at the lowest CPU

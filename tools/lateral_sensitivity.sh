@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Sensitivity of the lateral answers to parameters the paper does not give (docs/validation.md):
 # for each variant of sample_data/vehicles/crh380.toml, the carbody sway frequencies and the
 # sensitive alignment wavelength at 350 km/h on 40-400 m (steady response).

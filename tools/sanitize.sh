@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # tools/sanitize.sh [ctest arguments...]
 # Builds trackwave and its tests with AddressSanitizer and UndefinedBehaviorSanitizer in
 # build-sanitize/ (its own folder; ccache keeps rebuilds short) and runs the whole suite there.

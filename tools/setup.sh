@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Installs the Debian packages trackwave needs (only those missing), then configures and
 # builds in build/. Idempotent: a second run installs nothing and rebuilds only what changed.
 set -euo pipefail

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # libFuzzer harnesses (clang only: configure with -DTRACKWAVE_FUZZ=ON and CXX=clang++; tools/fuzz.sh
 # does). The libraries are built with -fsanitize=fuzzer-no-link,address,undefined (top level).
 foreach(h reader profile params tables)

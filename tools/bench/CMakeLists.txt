@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Speed is measured here, never in tests. Build with -DTRACKWAVE_BENCHMARKS=ON (tools/bench/run.sh does).
 find_package(benchmark REQUIRED)
 add_executable(pipeline_benchmark pipeline_benchmark.cpp)

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # The nightly work on 100 km files: `trackwave batch` (ingest + analysis against a threshold
 # table + Welch PSD of 4 channels, all stored in SQLite) against the pandas/SciPy script
 # (tools/bench/pipeline_numpy.py: read, 4 PSDs, D1/D2/D3 and sensitive-band zero-phase filters,

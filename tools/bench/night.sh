@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # A 1000 km night, twice: ten 100 km files of ten lines into an empty database (the first night:
 # every run is its line's reference), then the next night's ten repeat runs of the same lines
 # into that database (each aligned to its reference and analysed on aligned chainage, the usual

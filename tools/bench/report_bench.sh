@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # The report of a 100 km run: time (process start included, as a user pays it) and file size.
 # The issue asks for under 1 s and under 5 MB.
 #   tools/bench/report_bench.sh [BUILD_DIR]

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Speed and memory of trackwave against the NumPy/SciPy/pandas way, on the same 100 km file.
 # Figures go to docs/performance.md by hand, with the date and machine.
 #   tools/bench/run.sh

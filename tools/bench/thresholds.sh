@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # The threshold table of issue 11 ("Speed": under 30 s on 2 cores): `trackwave thresholds` for the
 # CRH380 at 200-400 km/h in steps of 10 (21 speeds) with the command's defaults (paper protocol,
 # flexible CRTS III track, vertical, 40-200 m at 2 mm, amplitudes 1-6 mm, floor rounding) and
