@@ -10,6 +10,7 @@ source "$1" || { echo "check_completion: $1 does not source" >&2; exit 1; }
 [ "$(complete -p trackwave 2>/dev/null)" = "complete -F _trackwave trackwave" ] ||
   { echo "check_completion: $1 registers no completion for trackwave" >&2; exit 1; }
 failures=0
+words() { tr '\n' ' ' <<<"$1"; }
 # complete_line "trackwave analyze --engine " -> the completions, one per line, sorted.
 complete_line() {
   local line="$1"
@@ -25,7 +26,7 @@ expect() {
   want="$(printf '%s\n' "${@:2}" | sort)"
   got="$(complete_line "$line")"
   if [ "$got" != "$want" ]; then
-    echo "check_completion: '$line' completes to [$(echo $got)], expected [$(echo $want)]" >&2
+    echo "check_completion: '$line' completes to [$(words "$got")], expected [$(words "$want")]" >&2
     failures=$((failures + 1))
   fi
 }
@@ -33,7 +34,7 @@ expect_some() {  # every word given is among the completions
   local line="$1" got w
   got="$(complete_line "$line")"
   for w in "${@:2}"; do
-    grep -qxF -- "$w" <<<"$got" || { echo "check_completion: '$line' lacks '$w' (got: $(echo $got))" >&2; failures=$((failures + 1)); }
+    grep -qxF -- "$w" <<<"$got" || { echo "check_completion: '$line' lacks '$w' (got: $(words "$got"))" >&2; failures=$((failures + 1)); }
   done
 }
 expect "trackwave an" analyze

@@ -3,13 +3,16 @@
 # The main job on the bundled sample data: set up, ingest both sample recordings, analyse them
 # against the paper's Table 3 and the example defect limits, and print what was found.
 #   tools/demo.sh [DB]      (default: build/demo.db, recreated each time)
+# TRACKWAVE_BIN=PATH runs that executable (an installed trackwave, tools/package.sh) instead of
+# setting up and building build/trackwave.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
-tools/setup.sh
+tw="${TRACKWAVE_BIN:-build/trackwave}"
+[ -n "${TRACKWAVE_BIN:-}" ] || tools/setup.sh
 db="${1:-build/demo.db}"
+mkdir -p build "$(dirname "$db")"
 rm -f "$db" "$db-wal" "$db-shm"
-tw=build/trackwave
 
 echo "== ingest"
 $tw ingest sample_data/line_a_up.csv --db "$db"
@@ -33,7 +36,7 @@ echo "== sections heading for the management amplitude (aligned chainage, across
 $tw trend --db "$db" --line HSR-A --track up
 echo
 echo "== what the vehicle-track model gives instead of the paper's table (CRH380, paper protocol, flexible track)"
-build/trackwave thresholds --vehicle sample_data/vehicles/crh380.toml --speeds 250,350,500 --rounding floor --format markdown
+$tw thresholds --vehicle sample_data/vehicles/crh380.toml --speeds 250,350,500 --rounding floor --format markdown
 echo
 echo "== the report an engineer hands on (one self-contained HTML file; print it on A4 landscape)"
 $tw report --db "$db" --line HSR-A --track up --out build/demo_report.html -q

@@ -13,6 +13,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libssl-dev
   python3-numpy python3-scipy python3-pandas
   chromium fonts-dejavu-core
+  dpkg-dev groff-base man-db systemd
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -14,6 +14,7 @@
 #include "trackwave/core/numbers.hpp"
 #include "trackwave/core/date.hpp"
 #include "trackwave/core/units.hpp"
+#include "trackwave/core/version.hpp"
 #include "trackwave/dsp/bandpass.hpp"
 #include "trackwave/dsp/spectra.hpp"
 #include "trackwave/dsp/welch.hpp"
@@ -1056,7 +1057,7 @@ std::string RenderHtml(const ReportInput& in) {
                      Escape(used), Escape(model.description), Escape(model.citation), model.min_wavelength_m,
                      model.max_wavelength_m);
   }
-  h += "<p class=\"small\">trackwave " + Escape(in.tool_version) +
+  h += "<p class=\"small\">Made by trackwave " + std::string(Version()) +
        ": long-wavelength track irregularities, method of the reference paper (sensitive wavelength lambda_s = v / f0, "
        "management amplitude per speed, its Table 3 and equations 5-8). Everything in this file is self-contained.</p>\n";
   h += "<script>" + SortScript() + "</script>\n</body>\n</html>\n";
