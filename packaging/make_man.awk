@@ -14,7 +14,7 @@ function roff(s) {
 function header(file, title, name, summary) {
   printf ".\\\" Generated from `trackwave%s --help` by packaging/make_man.sh. Do not edit.\n", name == "" ? "" : " " name > file
   printf ".TH %s 1 \"%s\" \"trackwave %s\" \"trackwave manual\"\n", toupper(title), date, version > file
-  printf ".SH NAME\n%s \\- %s\n", roff(title), roff(summary) > file
+  printf ".nh\n.ad l\n.SH NAME\n%s \\- %s\n", roff(title), roff(summary) > file
 }
 function include(file, fragment,    line) {
   while ((getline line < fragment) > 0) print line > file

@@ -40,12 +40,12 @@ step "built $deb (Depends: $depends)"
 work="$(mktemp -d)"
 installed=0
 cleanup() {
-  [ "$installed" = 1 ] && dpkg -r trackwave >/dev/null 2>&1
+  if [ "$installed" = 1 ]; then dpkg -r trackwave >/dev/null 2>&1 || true; fi
   rm -rf "$work"
 }
 trap cleanup EXIT
 if [ "$(id -u)" -eq 0 ]; then
-  dpkg-query -W -f='${Status}' trackwave 2>/dev/null | grep -q "installed" &&
+  dpkg-query -W -f='${Status}' trackwave 2>/dev/null | grep -q " installed$" &&
     fail "a trackwave package is installed already: dpkg -r trackwave first"
   dpkg -i "$deb" >/dev/null
   installed=1
