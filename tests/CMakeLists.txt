@@ -78,6 +78,16 @@ add_test(NAME Layering.AnIncludeAgainstTheLayersIsRefused
           -DRULES=${PROJECT_BINARY_DIR}/layering_rules.cmake -P ${PROJECT_SOURCE_DIR}/cmake/CheckLayering.cmake)
 set_tests_properties(Layering.AnIncludeAgainstTheLayersIsRefused PROPERTIES
   PASS_REGULAR_EXPRESSION "src/dsp/bad.cpp: module dsp includes trackwave/store/")
+# docs/architecture.md's module table and layer order against the DEPS of src/CMakeLists.txt; and
+# a doc that gets one dependency wrong (tests/data/layering/architecture_wrong.md), refused.
+add_test(NAME Layering.TheArchitectureDocMatchesTheModuleDependencies
+  COMMAND ${CMAKE_COMMAND} -DDOC=${PROJECT_SOURCE_DIR}/docs/architecture.md -DRULES=${PROJECT_BINARY_DIR}/layering_rules.cmake
+          -P ${PROJECT_SOURCE_DIR}/cmake/CheckArchitectureDoc.cmake)
+add_test(NAME Layering.AnArchitectureDocThatDisagreesIsRefused
+  COMMAND ${CMAKE_COMMAND} -DDOC=${PROJECT_SOURCE_DIR}/tests/data/layering/architecture_wrong.md
+          -DRULES=${PROJECT_BINARY_DIR}/layering_rules.cmake -P ${PROJECT_SOURCE_DIR}/cmake/CheckArchitectureDoc.cmake)
+set_tests_properties(Layering.AnArchitectureDocThatDisagreesIsRefused PROPERTIES
+  PASS_REGULAR_EXPRESSION "module io: the table says it links \\[core, dsp\\], CMake's DEPS say \\[core\\].*layer order: params comes before vtsdm")
 # Output plausibility: what analyze, sections and report say about a run.
 trackwave_test(output_plausibility_test SOURCES cli/output_plausibility_test.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(output_plausibility_test trackwave)
@@ -106,3 +116,15 @@ target_compile_definitions(query_commands_test PRIVATE TRACKWAVE_EXE="$<TARGET_F
 trackwave_test(absent_channel_test SOURCES cli/absent_channel_test.cpp LIBS nlohmann_json::nlohmann_json fmt::fmt)
 add_dependencies(absent_channel_test trackwave)
 target_compile_definitions(absent_channel_test PRIVATE TRACKWAVE_EXE="$<TARGET_FILE:trackwave>")
+# The vehicle-track commands: their use cases (app/simulate, app/thresholds, app/model_response)
+# and their option parsing, without the command line's files.
+trackwave_test(vtsdm_app_test SOURCES app/simulate_test.cpp app/thresholds_test.cpp LIBS trackwave::app)
+trackwave_test(vtsdm_parse_test SOURCES cli/vtsdm_parse_test.cpp LIBS trackwave_cli)
+
+# The command line's presentation layer (src/cli/present/): CSV quoting, tables, --format.
+trackwave_test(cli_present_test SOURCES cli/present_test.cpp LIBS trackwave_cli_present)
+# The commands' ParseX on their own: no binary, no database.
+trackwave_test(cli_parse_test SOURCES cli/parse_test.cpp LIBS trackwave_cli)
+trackwave_test(thresholds_cli_test SOURCES cli/thresholds_cli_test.cpp)
+add_dependencies(thresholds_cli_test trackwave)
+target_compile_definitions(thresholds_cli_test PRIVATE TRACKWAVE_EXE="$<TARGET_FILE:trackwave>")

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "vtsdm_options.hpp"
+#include "options/vehicle_track.hpp"
 
 #include <fmt/format.h>
 
@@ -89,7 +89,5 @@ vtsdm::Direction ParseDirection(const std::string& direction) {
   if (direction == "lateral") return vtsdm::Direction::kLateral;
   throw UsageError(fmt::format("--direction {}: expected vertical or lateral", direction));
 }
-
-double Kmh(double speed_ms) { return std::round(units::MsToKmh(speed_ms) * 1e6) / 1e6; }
 
 }  // namespace trackwave::cli

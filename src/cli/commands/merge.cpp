@@ -5,6 +5,8 @@
 #include <nlohmann/json.hpp>
 
 #include "common.hpp"
+#include "trackwave/app/item_policy.hpp"
+#include "present/format.hpp"
 #include "trackwave/app/lock.hpp"
 #include "trackwave/app/merge.hpp"
 #include "trackwave/store/database.hpp"
@@ -17,12 +19,12 @@ int RunMerge(const std::vector<std::string>& args, Context& ctx) {
                          "trackwave merge --into network.db line_a.db line_b.db"};
   po::options_description opts("Options");
   opts.add_options()("into", po::value<std::string>()->required(), "database merged into (created if absent)")(
-      "sources", po::value<std::vector<std::string>>(), "databases to merge")(
-      "format", po::value<std::string>()->default_value("table"), "output: table or json");
+      "sources", po::value<std::vector<std::string>>(), "databases to merge");
+  present::AddFormatOption(opts, present::Summary());
   po::positional_options_description pos;
   pos.add("sources", -1);
   auto vm = ParseArgs(spec, args, opts, &pos, ctx);
-  const auto format = CheckFormat(vm["format"].as<std::string>(), {"table", "json"});
+  const auto format = std::string(present::ToString(present::FormatFromArgs(vm, present::Summary())));
   // Positional: "--sources is required" would name an option nobody types.
   if (!vm.count("sources")) throw UsageError("merge: give the databases to merge after --into DB: trackwave merge --into DB DB...");
   const auto target = vm["into"].as<std::string>();
@@ -42,8 +44,19 @@ int RunMerge(const std::vector<std::string>& args, Context& ctx) {
   store::CreatingDatabase opened(target);
   store::Database& db = opened.db();
   nlohmann::json report = nlohmann::json::array();
+  int failures = 0;
   for (const auto& source : sources) {
-    const auto n = app::MergeDatabase(db, source);
+    store::MergeCounts n;
+    try {
+      n = app::MergeDatabase(db, source);  // one transaction: all of the source or nothing
+    } catch (const std::exception& e) {
+      // A source that fails is reported and skipped; the others are merged (app::IsItemError).
+      if (!app::IsItemError(e)) throw;
+      ++failures;
+      ctx.err << fmt::format("trackwave: error: {}: {}\n", source, e.what());
+      report.push_back({{"source", source}, {"error", e.what()}});
+      continue;
+    }
     report.push_back({{"source", source}, {"runs_added", n.runs_added}, {"runs_present", n.runs_present},
                       {"threshold_tables_added", n.threshold_tables_added},
                       {"limit_tables_added", n.limit_tables_added},
@@ -58,9 +71,9 @@ int RunMerge(const std::vector<std::string>& args, Context& ctx) {
       ctx.err << fmt::format("trackwave: warning: {}: table {} not merged (this trackwave cannot place its rows)\n",
                              source, t);
   }
-  opened.Keep();
+  if (failures < static_cast<int>(sources.size())) opened.Keep();
   if (format == "json") ctx.out << nlohmann::json{{"database", db.path()}, {"sources", report}}.dump(2) << "\n";
-  return 0;
+  return failures ? 1 : 0;
 }
 
 }  // namespace trackwave::cli
