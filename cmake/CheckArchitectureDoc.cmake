@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # cmake -DDOC=docs/architecture.md -DRULES=FILE -P CheckArchitectureDoc.cmake
 # docs/architecture.md says what CMake does: its module table (rows "| `NAME` | DEP, DEP | ... |",
 # "-" for none) names the modules of src/CMakeLists.txt, each with exactly the modules its
