@@ -806,9 +806,9 @@ BatchSummary ProcessInbox(store::Database& db, const BatchOptions& options,
   return ProcessInbox(db, options, prefetch, progress);
 }
 
-BatchSummary ProcessInbox(store::Database& db, const BatchOptions& options, InboxPrefetch& prefetch,
-                          const std::function<void(std::size_t, std::size_t, const BatchFile&)>& progress) {
-  const auto t0 = prefetch.started_;
+namespace {
+
+void CreateOutputDirectories(const BatchOptions& options) {
   std::error_code ec;
   std::vector<std::string> dirs{options.done, options.quarantine};
   if (options.report_dir) dirs.push_back(*options.report_dir);
@@ -816,14 +816,237 @@ BatchSummary ProcessInbox(store::Database& db, const BatchOptions& options, Inbo
     fs::create_directories(dir, ec);
     if (ec) throw StorageError(fmt::format("{}: cannot create: {}", dir, ec.message()));
   }
-  db.KeepWalFile();
-  Pipeline& pipeline = *prefetch.pipeline_;
-  const auto& files = pipeline.files();
+}
+
+// Hands the pipeline what the database holds before the batch: content hashes, tracks with runs.
+void BeginPipeline(store::Database& db, const BatchOptions& options, Pipeline& pipeline) {
   const auto hashes = db.RunHashes();
   std::unordered_set<std::string> tracks_with_runs;
   for (const auto& [line, track] : db.StoredLinesAndTracks()) tracks_with_runs.insert(TrackKey(line, track));
   pipeline.Begin(options, std::unordered_set<std::string>(hashes.begin(), hashes.end()), std::move(tracks_with_runs),
                  db.path());
+}
+
+// How a newly stored run came to be aligned, and whether the worker's analysis stands.
+struct StoredAlignment {
+  bool aligned = false;
+  bool worker_analysis_stands = true;  // else: aligned here and analysed again
+  std::optional<compare::ChainageCorrection> correction;
+};
+
+StoredAlignment AlignStoredRun(store::Database& db, std::size_t cores, const Computed& c, const Computed& start,
+                               long long run_id, BatchFile& out) {
+  StoredAlignment result;
+  const auto reference = ReferenceOf(db, run_id);
+  if (start.reference_looked_up && start.reference == reference) {
+    // The worker aligned the run to its reference: its alignment and analysis stand.
+    if (start.alignment) {
+      StoreAlignment(db, run_id, *reference, *start.alignment);
+      result.aligned = true;
+    } else if (!start.alignment_error.empty()) {
+      out.notes.push_back(fmt::format("not aligned to run {}: run {} against run {}: {}", *reference, run_id,
+                                      *reference, start.alignment_error));
+    }
+  } else {
+    // The reference is a run of this batch (or the worker could not read it): aligned
+    // here, from the record in memory, and analysed again on aligned chainage.
+    result.correction = AlignToReference(db, run_id, c.run->record, static_cast<unsigned>(cores), &out.notes);
+    result.aligned = result.correction.has_value();
+    result.worker_analysis_stands = !result.correction && !start.alignment;
+  }
+  return result;
+}
+
+// The analysis begun in the store, and the section statistics stored into it so far.
+struct StreamedAnalysis {
+  std::optional<long long> analysis_id;
+  std::size_t stats_stored = 0;
+};
+
+// Stores the analysis's statistics as the worker's channels finish.
+StreamedAnalysis StreamChannelStats(store::Database& db, const AnalysisPlan& plan, Pipeline& pipeline,
+                                    std::size_t k, long long run_id, bool aligned) {
+  StreamedAnalysis streamed;
+  streamed.analysis_id = BeginRunAnalysis(db, run_id, plan, aligned);
+  for (bool ended = false; !ended;) {
+    std::vector<std::vector<scoring::SectionStat>> parts;
+    ended = pipeline.TakeChannelStats(k, parts);
+    for (const auto& part : parts) {
+      db.AddSectionStats(*streamed.analysis_id, part);
+      streamed.stats_stored += part.size();
+    }
+  }
+  return streamed;
+}
+
+// Stores a new run's analysis and response: the worker's, or, when it does not stand,
+// the analysis of `to_analyse` (the run on aligned chainage) made here on the batch's cores.
+void StoreAnalysisOf(store::Database& db, const BatchOptions& options, std::size_t cores, Computed& c,
+                     std::optional<TrackRecord> to_analyse, long long run_id, bool aligned,
+                     const StreamedAnalysis& streamed, BatchFile& out) {
+  // Aligned against the run's reference (the earliest run of its line and track): the
+  // analysis is made on aligned chainage, like `analyze` does it, on the batch's cores.
+  if (to_analyse) {
+    AnalysisPlan plan = *options.analysis;
+    plan.options.threads = static_cast<int>(cores);
+    c.analysis = AnalyseRecord(*to_analyse, plan);
+    if (options.response) c.response = ScoreRunResponse(*to_analyse, *options.response);
+    to_analyse.reset();
+  }
+  if (!c.analysis) return;
+  std::optional<long long> analysis_id = streamed.analysis_id;
+  if (analysis_id) {
+    // Every channel's statistics came before the analysis ended.
+    if (streamed.stats_stored != c.analysis->stats.size())
+      throw std::logic_error(fmt::format("batch: {} of {} section statistics streamed", streamed.stats_stored,
+                                         c.analysis->stats.size()));
+    StoreModelRows(db, *options.analysis);
+    db.FinishAnalysis(*analysis_id, run_id, *c.analysis);
+  } else {
+    analysis_id = StoreRunAnalysis(db, run_id, *c.analysis, *options.analysis, aligned);
+  }
+  out.findings = CountBySeverity(*c.analysis);
+  if (c.response) {
+    StoreRunResponse(db, *analysis_id, run_id, *c.response, *options.response);
+    for (const auto& f : c.response->findings)
+      if (f.severity >= 1 && f.severity <= 3) out.findings[static_cast<std::size_t>(f.severity)]++;
+  }
+}
+
+// Stores file k's run, alignment, analysis and PSDs in one transaction. A bad file throws (see
+// IsFileError), which rolls it back; `taken` says whether the file's last slot was taken.
+void StoreFile(store::Database& db, const BatchOptions& options, Pipeline& pipeline, std::size_t k, Computed& c,
+               BatchFile& out, bool& taken) {
+  store::WriteTransaction tx(db);
+  // The run is stored while the worker still analyses it.
+  auto stored = c.known ? IngestOutcome{db.FindRunByHash(c.sha256).value_or(0), true, std::nullopt, {}}
+                        : StorePreparedRun(db, *c.run);
+  trace::Mark("run stored");
+  out.run_id = stored.run_id;
+  if (!stored.duplicate) {  // what ingest would say of it
+    out.warnings = IngestWarnings(*c.run, stored.run_id);
+    out.bands = c.run->bands;
+  }
+  bool streams = false;
+  const Computed start = pipeline.TakeStart(k, &streams);
+  const StoredAlignment alignment =
+      stored.duplicate ? StoredAlignment{} : AlignStoredRun(db, pipeline.cores(), c, start, stored.run_id, out);
+  StreamedAnalysis streamed;
+  if (!stored.duplicate && options.analysis && alignment.worker_analysis_stands && streams)
+    streamed = StreamChannelStats(db, *options.analysis, pipeline, k, stored.run_id, alignment.aligned);
+  Computed rest = pipeline.TakeAnalysis(k);
+  trace::Mark("analysis taken");
+  if (rest.fatal) std::rethrow_exception(rest.fatal);
+  if (!rest.error.empty()) throw InputError(rest.error);  // rolls the run back
+  c.analysis = std::move(rest.analysis);
+  c.response = std::move(rest.response);
+  std::optional<TrackRecord> to_analyse;  // when the worker's analysis does not stand
+  if (!alignment.worker_analysis_stands && options.analysis)
+    to_analyse = alignment.correction ? compare::ApplyCorrection(c.run->record, *alignment.correction)
+                                      : c.run->record;
+  c.run.reset();
+  if (stored.duplicate) {
+    out.status = BatchStatus::kDuplicate;
+  } else {
+    out.status = BatchStatus::kIngested;
+    StoreAnalysisOf(db, options, pipeline.cores(), c, std::move(to_analyse), stored.run_id, alignment.aligned,
+                    streamed, out);
+    trace::Mark("analysis stored");
+  }
+  Computed last = pipeline.Take(k);
+  trace::Mark("psds taken");
+  taken = true;
+  if (last.fatal) std::rethrow_exception(last.fatal);
+  if (!last.error.empty()) throw InputError(last.error);  // rolls the file back
+  if (!stored.duplicate) StorePsds(db, stored.run_id, last.psds);
+  trace::Mark("results stored");
+  tx.Commit();
+  trace::Mark("committed");
+}
+
+// The paths chosen for files the settler has not moved yet: no later file may take them.
+using Promised = std::unordered_set<std::string>;
+
+void Quarantine(const BatchOptions& options, const std::string& path, const std::string& error,
+                const Promised& promised_to, BatchFile& out) {
+  out.status = BatchStatus::kQuarantined;
+  out.reason = NamingTheFile(path, error);
+  // The reason first: a batch killed between the two leaves the file in the inbox, and
+  // the next one writes the reason again, under the same name (the free name is the data
+  // file's, which was not moved).
+  const fs::path to =
+      FreeName(options.quarantine, path, [&](const std::string& p) { return promised_to.count(p) > 0; });
+  WriteReason(to, out.reason);
+  MoveTo(path, to);
+  out.moved_to = to.string();
+  out.reason_file = ReasonFile(to).string();
+}
+
+// Writes the report of a committed file (if asked) and moves the file into --done: now, or by
+// the settler once its commit is on disk.
+void HandOnDone(store::Database& db, const BatchOptions& options, const std::string& path,
+                std::optional<Settler>& settler, Promised& promised_to, BatchFile& out) {
+  // The report reads the committed run; one that cannot be written is a note (the run is
+  // stored: `trackwave report --run ID` writes it later).
+  if (options.report_dir && out.status == BatchStatus::kIngested && options.analysis) {
+    try {
+      out.report = WriteRunReport(db, out.run_id, *options.report_dir);
+    } catch (const std::exception& e) {
+      if (!IsFileError(e)) throw;
+      out.notes.push_back(fmt::format("no report: {}", e.what()));
+    }
+  }
+  const fs::path to = FreeName(options.done, path, [&](const std::string& p) { return promised_to.count(p) > 0; });
+  out.moved_to = to.string();
+  if (settler) {
+    promised_to.insert(out.moved_to);  // not there until the settler has moved it
+    settler->Committed(path, to);
+  } else {
+    MoveTo(path, to);
+  }
+}
+
+// Takes file k from the pipeline, stores it, and moves it to done or quarantine.
+BatchFile ProcessFile(store::Database& db, const BatchOptions& options, Pipeline& pipeline, std::size_t k,
+                      std::optional<Settler>& settler, Promised& promised_to) {
+  Computed c = pipeline.TakePrepared(k);
+  trace::Mark("read file taken");
+  if (c.fatal) std::rethrow_exception(c.fatal);
+  BatchFile out;
+  out.file = c.path;
+  if (c.error.empty()) {
+    bool taken = false;  // every slot is taken, whatever happens: the workers wait for it
+    try {
+      StoreFile(db, options, pipeline, k, c, out, taken);
+    } catch (const std::exception& e) {
+      if (!IsFileError(e)) throw;  // the database failed: the file stays in the inbox
+      if (!taken) pipeline.Take(k);
+      c.error = e.what();
+      out = BatchFile{};  // nothing of the file stays: no run, notes or findings
+      out.file = c.path;
+    }
+  } else {
+    pipeline.Take(k);  // frees its slot
+  }
+  if (!c.error.empty()) {
+    Quarantine(options, c.path, c.error, promised_to, out);
+  } else {
+    HandOnDone(db, options, c.path, settler, promised_to, out);
+  }
+  trace::Mark("file handed on");
+  return out;
+}
+
+}  // namespace
+
+BatchSummary ProcessInbox(store::Database& db, const BatchOptions& options, InboxPrefetch& prefetch,
+                          const std::function<void(std::size_t, std::size_t, const BatchFile&)>& progress) {
+  const auto t0 = prefetch.started_;
+  CreateOutputDirectories(options);
+  db.KeepWalFile();
+  Pipeline& pipeline = *prefetch.pipeline_;
+  const auto& files = pipeline.files();
+  BeginPipeline(db, options, pipeline);
   // A commit must be on disk before its file is moved out of the inbox: synced by the settler
   // for several files, else by the commit itself.
   std::optional<Settler> settler;
@@ -833,166 +1056,11 @@ BatchSummary ProcessInbox(store::Database& db, const BatchOptions& options, Inbo
   } else {
     db.RequireDurableCommits();
   }
-
-  // The paths chosen for files the settler has not moved yet: no later file may take them.
-  std::unordered_set<std::string> promised_to;
-  const auto promised = [&](const std::string& path) { return promised_to.count(path) > 0; };
-
+  Promised promised_to;
   BatchSummary summary;
   for (std::size_t k = 0; k < files.size(); ++k) {
     if (settler) settler->Check();
-    Computed c = pipeline.TakePrepared(k);
-    trace::Mark("read file taken");
-    if (c.fatal) std::rethrow_exception(c.fatal);
-    BatchFile out;
-    out.file = c.path;
-    bool taken = false;  // every slot is taken, whatever happens: the workers wait for it
-    if (c.error.empty()) {
-      try {
-        store::WriteTransaction tx(db);
-        // The run is stored while the worker still analyses it.
-        auto stored = c.known ? IngestOutcome{db.FindRunByHash(c.sha256).value_or(0), true, std::nullopt, {}}
-                              : StorePreparedRun(db, *c.run);
-        trace::Mark("run stored");
-        out.run_id = stored.run_id;
-        if (!stored.duplicate) {  // what ingest would say of it
-          out.warnings = IngestWarnings(*c.run, stored.run_id);
-          out.bands = c.run->bands;
-        }
-        bool streams = false;
-        const Computed start = pipeline.TakeStart(k, &streams);
-        bool aligned = false;
-        bool worker_analysis_stands = true;  // else: aligned here and analysed again
-        std::optional<compare::ChainageCorrection> correction;
-        if (!stored.duplicate) {
-          const auto reference = ReferenceOf(db, stored.run_id);
-          if (start.reference_looked_up && start.reference == reference) {
-            // The worker aligned the run to its reference: its alignment and analysis stand.
-            if (start.alignment) {
-              StoreAlignment(db, stored.run_id, *reference, *start.alignment);
-              aligned = true;
-            } else if (!start.alignment_error.empty()) {
-              out.notes.push_back(fmt::format("not aligned to run {}: run {} against run {}: {}", *reference,
-                                              stored.run_id, *reference, start.alignment_error));
-            }
-          } else {
-            // The reference is a run of this batch (or the worker could not read it): aligned
-            // here, from the record in memory, and analysed again on aligned chainage.
-            correction = AlignToReference(db, stored.run_id, c.run->record, static_cast<unsigned>(pipeline.cores()),
-                                          &out.notes);
-            aligned = correction.has_value();
-            worker_analysis_stands = !correction && !start.alignment;
-          }
-        }
-        // The analysis's statistics as the worker's channels finish (it stands, and it streams).
-        std::optional<long long> analysis_id;
-        std::size_t stats_stored = 0;
-        if (!stored.duplicate && options.analysis && worker_analysis_stands && streams) {
-          analysis_id = BeginRunAnalysis(db, stored.run_id, *options.analysis, aligned);
-          for (bool ended = false; !ended;) {
-            std::vector<std::vector<scoring::SectionStat>> parts;
-            ended = pipeline.TakeChannelStats(k, parts);
-            for (const auto& part : parts) {
-              db.AddSectionStats(*analysis_id, part);
-              stats_stored += part.size();
-            }
-          }
-        }
-        Computed rest = pipeline.TakeAnalysis(k);
-        trace::Mark("analysis taken");
-        if (rest.fatal) std::rethrow_exception(rest.fatal);
-        if (!rest.error.empty()) throw InputError(rest.error);  // rolls the run back
-        c.analysis = std::move(rest.analysis);
-        c.response = std::move(rest.response);
-        std::optional<TrackRecord> to_analyse;  // when the worker's analysis does not stand
-        if (!worker_analysis_stands && options.analysis) to_analyse = correction
-                                                                         ? compare::ApplyCorrection(c.run->record, *correction)
-                                                                         : c.run->record;
-        c.run.reset();
-        if (stored.duplicate) {
-          out.status = BatchStatus::kDuplicate;
-        } else {
-          out.status = BatchStatus::kIngested;
-          // Aligned against the run's reference (the earliest run of its line and track): the
-          // analysis is made on aligned chainage, like `analyze` does it, on the batch's cores.
-          if (to_analyse) {
-            AnalysisPlan plan = *options.analysis;
-            plan.options.threads = static_cast<int>(pipeline.cores());
-            c.analysis = AnalyseRecord(*to_analyse, plan);
-            if (options.response) c.response = ScoreRunResponse(*to_analyse, *options.response);
-            to_analyse.reset();
-          }
-          if (c.analysis) {
-            if (analysis_id) {
-              // Every channel's statistics came before the analysis ended.
-              if (stats_stored != c.analysis->stats.size())
-                throw std::logic_error(fmt::format("batch: {} of {} section statistics streamed", stats_stored,
-                                                   c.analysis->stats.size()));
-              StoreModelRows(db, *options.analysis);
-              db.FinishAnalysis(*analysis_id, stored.run_id, *c.analysis);
-            } else {
-              analysis_id = StoreRunAnalysis(db, stored.run_id, *c.analysis, *options.analysis, aligned);
-            }
-            out.findings = CountBySeverity(*c.analysis);
-            if (c.response) {
-              StoreRunResponse(db, *analysis_id, stored.run_id, *c.response, *options.response);
-              for (const auto& f : c.response->findings)
-                if (f.severity >= 1 && f.severity <= 3) out.findings[static_cast<std::size_t>(f.severity)]++;
-            }
-          }
-          trace::Mark("analysis stored");
-        }
-        Computed last = pipeline.Take(k);
-        trace::Mark("psds taken");
-        taken = true;
-        if (last.fatal) std::rethrow_exception(last.fatal);
-        if (!last.error.empty()) throw InputError(last.error);  // rolls the file back
-        if (!stored.duplicate) StorePsds(db, stored.run_id, last.psds);
-        trace::Mark("results stored");
-        tx.Commit();
-        trace::Mark("committed");
-      } catch (const std::exception& e) {
-        if (!IsFileError(e)) throw;  // the database failed: the file stays in the inbox
-        if (!taken) pipeline.Take(k);
-        c.error = e.what();
-        out = BatchFile{};  // nothing of the file stays: no run, notes or findings
-        out.file = c.path;
-      }
-    } else {
-      pipeline.Take(k);  // frees its slot
-    }
-    if (!c.error.empty()) {
-      out.status = BatchStatus::kQuarantined;
-      out.reason = NamingTheFile(c.path, c.error);
-      // The reason first: a batch killed between the two leaves the file in the inbox, and
-      // the next one writes the reason again, under the same name (the free name is the data
-      // file's, which was not moved).
-      const fs::path to = FreeName(options.quarantine, c.path, promised);
-      WriteReason(to, out.reason);
-      MoveTo(c.path, to);
-      out.moved_to = to.string();
-      out.reason_file = ReasonFile(to).string();
-    } else {
-      // The report reads the committed run; one that cannot be written is a note (the run is
-      // stored: `trackwave report --run ID` writes it later).
-      if (options.report_dir && out.status == BatchStatus::kIngested && options.analysis) {
-        try {
-          out.report = WriteRunReport(db, out.run_id, *options.report_dir);
-        } catch (const std::exception& e) {
-          if (!IsFileError(e)) throw;
-          out.notes.push_back(fmt::format("no report: {}", e.what()));
-        }
-      }
-      const fs::path to = FreeName(options.done, c.path, promised);
-      out.moved_to = to.string();
-      if (settler) {
-        promised_to.insert(out.moved_to);  // not there until the settler has moved it
-        settler->Committed(c.path, to);
-      } else {
-        MoveTo(c.path, to);
-      }
-    }
-    trace::Mark("file handed on");
+    BatchFile out = ProcessFile(db, options, pipeline, k, settler, promised_to);
     if (progress) progress(k, files.size(), out);
     summary.files.push_back(out);
   }
