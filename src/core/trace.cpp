@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "trackwave/core/trace.hpp"
 
+#include "trackwave/core/test_hooks.hpp"
+
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -23,6 +25,7 @@ const bool kEnabled = [] {
 bool Enabled() { return kEnabled; }
 
 void Mark(std::string_view what) {
+  test_hooks::Reached(what);
   if (!kEnabled) return;
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - kLoaded).count();
   // Threads are numbered in the order they first mark (0: usually main), so that the marks of

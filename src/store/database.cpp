@@ -398,8 +398,10 @@ long long Database::InsertRun(const RunProvenance& p, const TrackRecord& rec, co
         smp.exec();
         smp.reset();
       }
+      trace::Mark("segment stored");
     }
     tx.Release();
+    trace::Mark("run inserted");
     return run_id;
   } catch (const SQLite::Exception& e) {
     ThrowStorageError(path_, "storing run from " + p.source_file, e);

@@ -10,7 +10,6 @@
 
 #include <SQLiteCpp/SQLiteCpp.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -18,11 +17,11 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
-#include <thread>
 
 #include "trackwave/app/lock.hpp"
 #include "trackwave/io/reader.hpp"
 #include "../app/test_support.hpp"
+#include "run_cli.hpp"
 
 namespace {
 
@@ -48,8 +47,8 @@ class BatchCli : public ::testing::Test {
     return " --inbox " + (dir_ / "inbox").string() + " --db " + Db() + " --done " + (dir_ / "done").string() +
            " --quarantine " + (dir_ / "q").string();
   }
-  std::string Command(const std::string& args) const {
-    return std::string("cd ") + TRACKWAVE_SOURCE_DIR + " && exec " + TRACKWAVE_EXE + " " + args + " >" +
+  std::string Command(const std::string& args, const std::string& env = "") const {
+    return std::string("cd ") + TRACKWAVE_SOURCE_DIR + " && " + env + "exec " + TRACKWAVE_EXE + " " + args + " >" +
            (dir_ / "stdout").string() + " 2>" + (dir_ / "stderr").string() + " </dev/null";
   }
   int Run(const std::string& args) {
@@ -119,16 +118,17 @@ TEST_F(BatchCli, ASecondBatchOnTheSameDatabaseExitsThreeOrWaits) {
   EXPECT_NE(Err().find("locked by another batch"), std::string::npos) << Err();
   EXPECT_NE(Err().find("pid " + std::to_string(getpid())), std::string::npos) << Err();
   EXPECT_TRUE(fs::exists(dir_ / "inbox" / "a.csv"));
-  // --wait: runs once the holder lets go.
-  // t0 is taken before the releasing thread starts, so the holder lets go at t0 + 400 ms or later.
-  const auto t0 = std::chrono::steady_clock::now();
-  std::thread release([&] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(400));
-    lock.reset();
-  });
-  EXPECT_EQ(Run("batch" + Dirs() + " --wait"), 0) << Err();
-  release.join();
-  EXPECT_GE(std::chrono::steady_clock::now() - t0, std::chrono::milliseconds(400));
+  // --wait: says it waits, and waits (the file stays in the inbox) until the holder lets go.
+  fs::remove(dir_ / "stderr");  // the refusal above is not the message waited for
+  const pid_t pid = trackwave::testing::StartShell(Command("batch" + Dirs() + " --wait"));
+  int status = 0;
+  ASSERT_TRUE(trackwave::testing::WaitForText(dir_ / "stderr", "): waiting", pid, &status)) << Err();
+  EXPECT_EQ(waitpid(pid, &status, WNOHANG), 0);  // the lock is held: it cannot have ended
+  EXPECT_TRUE(fs::exists(dir_ / "inbox" / "a.csv"));
+  lock.reset();
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0) << Err();
   EXPECT_TRUE(fs::exists(dir_ / "done" / "a.csv"));
 }
 
@@ -154,10 +154,11 @@ TEST_F(BatchCli, ALockHeldByAnotherProgramIsNotBlamedOnTheLastBatch) {
   EXPECT_EQ(Run("batch" + Dirs()), 0) << Err();  // free again
 }
 
-// Kills the batch at many moments; after each kill the database holds only whole runs (run,
-// analysis, four PSDs) and every file already moved to done is stored; the next batch
-// finishes the work and each file ends up stored exactly once.
-TEST_F(BatchCli, KilledAtAnyMomentTheNextBatchFinishesTheWork) {
+// Kills the batch of eight files on two cores at steps of its first, middle and last files and
+// of its settler; after each kill the database holds only whole runs (run, analysis, four PSDs)
+// and every file already moved to done is stored; the next batch finishes the work and each
+// file ends up stored exactly once.
+TEST_F(BatchCli, KilledAtAnyStepTheNextBatchFinishesTheWork) {
   std::set<std::string> hashes;
   for (int k = 0; k < 8; ++k) {
     const std::string name = "run" + std::to_string(k) + ".csv";
@@ -189,66 +190,41 @@ TEST_F(BatchCli, KilledAtAnyMomentTheNextBatchFinishesTheWork) {
     }
     return stored;
   };
-  for (int delay_ms : {30, 80, 130, 180, 230, 280, 330}) {
-    const pid_t pid = fork();
-    ASSERT_GE(pid, 0);
-    if (pid == 0) {
-      execl("/bin/sh", "sh", "-c", Command(args).c_str(), static_cast<char*>(nullptr));
-      _exit(127);
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
-    kill(pid, SIGKILL);
-    int status = 0;
-    waitpid(pid, &status, 0);
-    if (fs::exists(Db())) check("after a kill at " + std::to_string(delay_ms) + " ms");
+  const std::vector<trackwave::testing::Step> steps{
+      {"database migrated", 1}, {"file read", 1},      {"run stored", 1},      {"committed", 1},
+      {"files settled", 1},     {"file handed on", 2}, {"analysis stored", 4}, {"committed", 5},
+      {"read file taken", 8},   {"results stored", 8}, {"committed", 8},       {"file handed on", 8}};
+  fs::copy(dir_ / "inbox", dir_ / "files");
+  auto reset = [&] {
+    for (const char* p : {"t.db", "t.db-wal", "t.db-shm", "t.db.lock", "done", "q", "inbox"}) fs::remove_all(dir_ / p);
+    fs::copy(dir_ / "files", dir_ / "inbox");
+  };
+  for (const auto& step : steps) {
+    reset();
+    const std::string when = "after a kill " + step.Describe();
+    ASSERT_TRUE(trackwave::testing::KilledAtStep(Command(args, step.Env())))
+        << step.Describe() << ": the batch ended without reaching it\n" << Err();
+    if (fs::exists(Db())) check(when);
+    ASSERT_EQ(Run(args), 0) << when << ": " << Err();
+    EXPECT_EQ(check(when + ", then a batch"), hashes);
+    EXPECT_TRUE(fs::is_empty(dir_ / "inbox")) << when;
   }
-  ASSERT_EQ(Run(args), 0) << Err();
-  EXPECT_EQ(check("at the end"), hashes);
-  EXPECT_TRUE(fs::is_empty(dir_ / "inbox"));
   SQLite::Database db(Db(), SQLite::OPEN_READONLY);
   EXPECT_EQ(db.execAndGet("SELECT COUNT(*) FROM runs").getInt(), 8);
 }
 
-// A 400 km file (1.6 million rows): long enough to read and analyse that a test sees the batch
-// still at work on it after the files before it are done.
-void WriteLongTrack(const fs::path& file) {
-  constexpr double kPi = 3.14159265358979323846;
-  std::ofstream s(file, std::ios::binary);
-  s << "chainage_m,ll_left_mm,ll_right_mm,al_left_mm,al_right_mm,speed_kmh\n";
-  s.setf(std::ios::fixed);
-  s.precision(2);
-  for (int i = 0; i < 1600000; ++i) {
-    const double x = 20000.0 + 0.25 * i;
-    s << x << ',' << std::sin(2 * kPi * x / 110.0) << ',' << 0.4 * std::sin(2 * kPi * x / 47.0) << ','
-      << 0.3 * std::cos(2 * kPi * x / 63.0) << ',' << 0.2 * std::sin(2 * kPi * x / 31.0) << ",300\n";
-  }
-}
-
 class BatchCliLive : public BatchCli {
  protected:
-  // Starts the command in the background (stdout and stderr to files, as under cron).
-  void Start(const std::string& args) {
-    pid_ = fork();
-    ASSERT_GE(pid_, 0);
-    if (pid_ == 0) {
-      execl("/bin/sh", "sh", "-c", Command(args).c_str(), static_cast<char*>(nullptr));
-      _exit(127);
-    }
+  // Starts the command in the background (stdout and stderr to files, as under cron), stopped
+  // at `step`: true once it has stopped there, false if it ended first.
+  bool StartStoppedAt(const trackwave::testing::Step& step, const std::string& args) {
+    pid_ = trackwave::testing::StartShell(Command(args, step.Env()));
+    ended_ = !trackwave::testing::WaitUntilStopped(pid_, &status_);
+    return !ended_;
   }
-  // Whether `text` appeared on its stdout while it was still running (polled every 2 ms).
-  bool SeenWhileRunning(const std::string& text) {
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-    while (std::chrono::steady_clock::now() < deadline) {
-      if (Out().find(text) != std::string::npos) return waitpid(pid_, &status_, WNOHANG) == 0;
-      if (waitpid(pid_, &status_, WNOHANG) == pid_) {
-        ended_ = true;
-        return false;  // ended before the text showed
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    }
-    return false;
-  }
-  int Wait() {
+  // Lets the stopped command go on and waits for its end.
+  int ContinueAndWait() {
+    kill(pid_, SIGCONT);
     if (!ended_) waitpid(pid_, &status_, 0);
     ended_ = true;
     return status_;
@@ -265,20 +241,25 @@ class BatchCliLive : public BatchCli {
   bool ended_ = false;
 };
 
+// The step at which the batch, with --jobs 1, has printed the first file's line and takes the
+// second file: it is then still at work on the second.
+const trackwave::testing::Step kSecondFileTaken{"read file taken", 2};
+
 // stdout to a file is block-buffered: each file's lines are flushed as it is done, so a batch
 // stopped by SIGTERM (systemd stop, cron) keeps in its log the lines of the files it stored.
-// The first file is small, the second 400 km long: its line must appear while the batch still
-// works on the second (before, every line came at the end, and the kill lost them all).
+// The batch is stopped as it takes the second file: the first one's line must be in the log
+// already (before, every line came at the end, and the kill lost them all).
 TEST_F(BatchCliLive, AKilledBatchKeepsTheLinesOfTheFilesItFinished) {
   Track("a.csv", 1.0, 10000);
-  WriteLongTrack(dir_ / "inbox" / "b.csv");
-  Start("batch" + Dirs() + " --thresholds sample_data/thresholds_paper_table3.csv --line-speed-kmh 300 --jobs 1");
-  const bool seen = SeenWhileRunning("a.csv: run 1,");
-  if (seen) {
-    kill(pid_, SIGTERM);
-    EXPECT_TRUE(WIFSIGNALED(Wait()));
-  }
-  EXPECT_TRUE(seen) << "the first file's line came only when the batch ended:\n" << Out();
+  Track("b.csv", 1.0, 30000);
+  ASSERT_TRUE(StartStoppedAt(kSecondFileTaken, "batch" + Dirs() +
+                                                   " --thresholds sample_data/thresholds_paper_table3.csv "
+                                                   "--line-speed-kmh 300 --jobs 1"))
+      << Out() << Err();
+  EXPECT_NE(Out().find("a.csv: run 1,"), std::string::npos)
+      << "the first file's line came only when the batch ended:\n" << Out();
+  kill(pid_, SIGTERM);  // delivered as it goes on
+  EXPECT_TRUE(WIFSIGNALED(ContinueAndWait()));
   EXPECT_NE(Out().find("a.csv: run 1,"), std::string::npos) << Out();
   EXPECT_TRUE(fs::exists(dir_ / "inbox" / "b.csv"));  // killed while working on it
 }
@@ -287,13 +268,15 @@ TEST_F(BatchCliLive, AKilledBatchKeepsTheLinesOfTheFilesItFinished) {
 // batch runs) fails the batch (exit 1), but every file's line and the summary line are printed.
 TEST_F(BatchCliLive, ASummaryThatFailsAfterTheBatchLeavesEveryLinePrinted) {
   Track("a.csv", 1.0, 10000);
-  WriteLongTrack(dir_ / "inbox" / "b.csv");
+  Track("b.csv", 1.0, 30000);
   const fs::path summary = dir_ / "s.json";
-  Start("batch" + Dirs() + " --thresholds sample_data/thresholds_paper_table3.csv --line-speed-kmh 300 --jobs 1 " +
-        "--summary " + summary.string());
-  ASSERT_TRUE(SeenWhileRunning("a.csv: run 1,")) << Out();
+  ASSERT_TRUE(StartStoppedAt(kSecondFileTaken, "batch" + Dirs() +
+                                                   " --thresholds sample_data/thresholds_paper_table3.csv "
+                                                   "--line-speed-kmh 300 --jobs 1 --summary " + summary.string()))
+      << Out() << Err();
+  EXPECT_NE(Out().find("a.csv: run 1,"), std::string::npos) << Out();
   fs::create_directories(summary / "x");
-  const int status = Wait();
+  const int status = ContinueAndWait();
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 1);
   EXPECT_NE(Out().find("b.csv: run 2,"), std::string::npos) << Out();

@@ -8,9 +8,11 @@
 
 #include <SQLiteCpp/SQLiteCpp.h>
 
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <ostream>
 #include <regex>
 #include <set>
 #include <string>
@@ -29,6 +31,17 @@ struct Case {
   int status = 0;
   int line = 0;
 };
+
+// The case's test name: its name with every character but [A-Za-z0-9_] made '_' (gtest's rule).
+std::string TestName(const Case& c) {
+  std::string out = c.name;
+  for (char& ch : out)
+    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '_') ch = '_';
+  return out;
+}
+
+// What gtest prints for a case (ctest's listing, failure messages): its name and line.
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name << " (cases.txt line " << c.line << ")"; }
 
 std::string TrimCopy(const std::string& s) {
   const auto b = s.find_first_not_of(" \t"), e = s.find_last_not_of(" \t\r");
@@ -156,7 +169,8 @@ TEST_P(Corpus, FailsCleanly) {
   ASSERT_GE(c.status, 0) << "tests/data/bad/cases.txt line " << c.line << ": expected 4 fields separated by \" | \"";
   const fs::path src = TRACKWAVE_SOURCE_DIR;
   const fs::path scratch = dir_ / "run";  // what the command may see: nothing may appear or change in it
-  std::string args = c.args, fragment = c.fragment, env = "TRACKWAVE_BUSY_TIMEOUT_MS=300 ", prefix;
+  std::string args = c.args, fragment = c.fragment, env = "TRACKWAVE_BUSY_TIMEOUT_MS=300 ", prefix,
+              exe = TRACKWAVE_EXE;
   std::optional<fs::path> db;
   std::optional<SQLite::Database> holder;
   auto copy_db = [&](const char* name) {
@@ -185,8 +199,15 @@ TEST_P(Corpus, FailsCleanly) {
     fs::permissions(*db, fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
     fs::permissions(scratch, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read |
                                  fs::perms::group_exec | fs::perms::others_read | fs::perms::others_exec);
-    // root writes through any permission: run the command as nobody, who cannot.
-    if (geteuid() == 0) prefix = "setpriv --reuid=65534 --regid=65534 --clear-groups ";
+    // root writes through any permission: run the command as nobody, who cannot, from a copy
+    // of the binary it can reach wherever the checkout lives.
+    if (geteuid() == 0) {
+      prefix = "setpriv --reuid=65534 --regid=65534 --clear-groups ";
+      exe = trackwave::testing::ExeForUser(prefix, dir_ / "bin");
+      if (exe.empty())
+        GTEST_SKIP() << "nobody cannot run a copy of trackwave in " << (dir_ / "bin")
+                     << ": a directory above it is closed to other users; set TMPDIR to one every user can reach";
+    }
   }
   if (args.find("{locked_db}") != std::string::npos) {
     Replace(args, "{locked_db}", copy_db("locked.db"));
@@ -210,7 +231,7 @@ TEST_P(Corpus, FailsCleanly) {
   const auto before = Snapshot(inputs);
   const auto listing = Listing(scratch);
   const std::string dump = db && !holder ? DumpDatabase(*db) : std::string();
-  const auto r = RunTrackwave(args, dir_, env + prefix);
+  const auto r = RunTrackwave(args, dir_, env + prefix, exe);
   if (holder) holder->exec("ROLLBACK");
 
   EXPECT_EQ(r.status, c.status) << "case " << c.name << " (cases.txt line " << c.line << "): trackwave " << args
@@ -242,12 +263,12 @@ TEST_P(Corpus, FailsCleanly) {
 }
 
 INSTANTIATE_TEST_SUITE_P(BadInput, Corpus, ::testing::ValuesIn(LoadCases()),
-                         [](const ::testing::TestParamInfo<Case>& info) { return info.param.name; });
+                         [](const ::testing::TestParamInfo<Case>& info) { return TestName(info.param); });
 
 TEST(CorpusManifest, HasAtLeastSixtyCasesWithUniqueNames) {
   const auto cases = LoadCases();
   std::set<std::string> names;
-  for (const auto& c : cases) EXPECT_TRUE(names.insert(c.name).second) << "duplicate case " << c.name;
+  for (const auto& c : cases) EXPECT_TRUE(names.insert(TestName(c)).second) << "duplicate case name " << TestName(c);
   EXPECT_GE(cases.size(), 60u);
 }
 

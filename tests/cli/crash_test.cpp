@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Crash safety and concurrency: ingest and batch killed with SIGKILL at 20 seeded moments each
+// Crash safety and concurrency: ingest and batch killed with SIGKILL at each of their steps
 // (integrity, no run without its segments and samples, a rerun stores each file once); two
 // writers at once; readers during writes see whole states only; SQL values are bound, never
 // spliced (quotes and "'; DROP TABLE" in metadata and options).
@@ -11,12 +11,11 @@
 #include <SQLiteCpp/SQLiteCpp.h>
 
 #include <atomic>
-#include <chrono>
+#include <functional>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <random>
 #include <set>
 #include <thread>
 
@@ -27,7 +26,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using trackwave::testing::RunTrackwave;
-using Clock = std::chrono::steady_clock;
 
 class Crash : public ::testing::Test {
  protected:
@@ -50,16 +48,13 @@ class Crash : public ::testing::Test {
     return p.string();
   }
 
-  // Starts `trackwave ARGS` (exec'd by sh, so the pid is trackwave's).
+  // The shell command running `trackwave ARGS` (exec'd by sh, so the pid is trackwave's).
+  std::string Command(const std::string& args, const std::string& env = "") const {
+    return std::string("cd ") + TRACKWAVE_SOURCE_DIR + " && " + env + "exec " + TRACKWAVE_EXE + " " + args +
+           " >/dev/null 2>" + (dir_ / "stderr.txt").string() + " </dev/null";
+  }
   pid_t Start(const std::string& args, const std::string& env = "") const {
-    const std::string cmd = std::string("cd ") + TRACKWAVE_SOURCE_DIR + " && " + env + "exec " + TRACKWAVE_EXE + " " + args +
-                            " >/dev/null 2>" + (dir_ / "stderr.txt").string() + " </dev/null";
-    const pid_t pid = fork();
-    if (pid == 0) {
-      execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
-      _exit(127);
-    }
-    return pid;
+    return trackwave::testing::StartShell(Command(args, env));
   }
   static int Wait(pid_t pid) {
     int status = 0;
@@ -91,91 +86,81 @@ class Crash : public ::testing::Test {
     return stored;
   }
 
+  fs::path DbPath() const { return dir_ / "t.db"; }
+  void RemoveDb() const {
+    for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(DbPath().string() + suffix);
+  }
+  // Runs ARGS, stopped at `step` and killed there (run_cli.hpp).
+  bool KilledAt(const trackwave::testing::Step& step, const std::string& args) const {
+    return trackwave::testing::KilledAtStep(Command(args, step.Env()));
+  }
+
+  // Kills `args` at each of `steps` (the process stops itself there, then takes SIGKILL) and
+  // checks what the kill left, then that a rerun completes, storing each file exactly once.
+  // `left` checks the files after a kill (what is where).
+  void KillAtEachStep(const std::vector<trackwave::testing::Step>& steps, const std::string& args,
+                      std::size_t files, const std::function<void()>& reset, const std::function<void(const std::string&)>& left) {
+    for (const auto& step : steps) {
+      reset();
+      const std::string when = args.substr(0, args.find(' ')) + " killed " + step.Describe();
+      ASSERT_TRUE(KilledAt(step, args)) << when << ": the run ended without reaching the step";
+      for (const auto& [hash, n] : Check(DbPath(), when)) EXPECT_EQ(n, 1) << when;
+      left(when);
+      ASSERT_EQ(Wait(Start(args)), 0) << when;
+      const auto stored = Check(DbPath(), when + ", rerun");
+      EXPECT_EQ(stored.size(), files) << when;
+      for (const auto& [hash, n] : stored) EXPECT_EQ(n, 1) << when;
+    }
+  }
+
   fs::path dir_;
 };
 
-// Moments spread over a whole run of `full`, from a fixed seed.
-std::vector<double> SeededMoments(double full_s, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  std::vector<double> out;
-  for (int k = 0; k < 20; ++k) out.push_back(u(rng) * full_s);
-  return out;
-}
-
-TEST_F(Crash, IngestKilledAtTwentySeededMoments) {
+// Every step of an ingest of four files: opening and migrating the database, each file parsed,
+// each segment stored (inside the file's transaction), each run inserted, the database closed.
+TEST_F(Crash, IngestKilledAtEachStep) {
   std::vector<std::string> files;
   for (int k = 0; k < 4; ++k) files.push_back(Recording("f" + std::to_string(k) + ".csv", 1000.0 + 30000 * k, 60000, 1 + k));
   std::string list;
   for (const auto& f : files) list += " " + f;
-  const fs::path db = dir_ / "t.db";
-  const std::string args = "ingest" + list + " --db " + db.string();
-  // How long a whole ingest takes here (instrumented builds are slower): the moments span it.
-  const auto t0 = Clock::now();
-  ASSERT_EQ(Wait(Start(args)), 0);
-  const double full = std::chrono::duration<double>(Clock::now() - t0).count();
-  int killed_mid_run = 0;
-  for (double at : SeededMoments(full, 20261214)) {
-    fs::remove(db);
-    fs::remove(db.string() + "-wal");
-    fs::remove(db.string() + "-shm");
-    const pid_t pid = Start(args);
-    std::this_thread::sleep_for(std::chrono::duration<double>(at));
-    kill(pid, SIGKILL);
-    killed_mid_run += Wait(pid) == -SIGKILL;
-    const std::string when = "ingest killed at " + std::to_string(at) + " s of " + std::to_string(full) + " s";
-    for (const auto& [hash, n] : Check(db, when)) EXPECT_EQ(n, 1) << when;
-    // The rerun completes, storing each file exactly once.
-    ASSERT_EQ(Wait(Start(args)), 0) << when;
-    const auto stored = Check(db, when + ", rerun");
-    EXPECT_EQ(stored.size(), files.size()) << when;
-    for (const auto& [hash, n] : stored) EXPECT_EQ(n, 1) << when;
-  }
-  // On a loaded machine a run's length varies; most kills must still land inside one, or the
-  // test would prove nothing.
-  EXPECT_GE(killed_mid_run, 5) << "moments must fall inside the run (full run " << full << " s)";
+  const std::string args = "ingest" + list + " --db " + DbPath().string();
+  std::vector<trackwave::testing::Step> steps{{"database opened", 1}, {"database migrated", 1}};
+  for (int k = 1; k <= 4; ++k)
+    for (const char* name : {"file parsed", "segment stored", "run inserted"}) steps.push_back({name, k});
+  steps.push_back({"database closed", 1});
+  KillAtEachStep(steps, args, files.size(), [&] { RemoveDb(); }, [](const std::string&) {});
 }
 
-TEST_F(Crash, BatchKilledAtTwentySeededMoments) {
-  const fs::path inbox = dir_ / "inbox", db = dir_ / "t.db";
-  auto fill_inbox = [&] {
-    fs::remove_all(inbox);
-    fs::create_directories(inbox);
-    for (int k = 0; k < 3; ++k) fs::copy_file(dir_ / "files" / ("b" + std::to_string(k) + ".csv"), inbox / ("b" + std::to_string(k) + ".csv"));
-  };
+// Every step of a batch of three files, in the workers (read, PSDs, analysis), the writer (the
+// run stored, the analysis taken and stored, the PSDs, the commit, the file handed on) and the
+// settler (the log synced and the files moved): after each kill every file is in the inbox
+// or done, none lost or quarantined.
+TEST_F(Crash, BatchKilledAtEachStep) {
+  const fs::path inbox = dir_ / "inbox";
   for (int k = 0; k < 3; ++k) Recording("b" + std::to_string(k) + ".csv", 1000.0 + 20000 * k, 20000, 2 + k);
-  const std::string args = "batch --inbox " + inbox.string() + " --db " + db.string() + " --done " +
+  const std::string args = "batch --inbox " + inbox.string() + " --db " + DbPath().string() + " --done " +
                            (dir_ / "done").string() + " --quarantine " + (dir_ / "q").string() +
                            " --thresholds sample_data/thresholds_paper_table3.csv";
   auto reset = [&] {
-    for (const auto& p : {db, fs::path(db.string() + "-wal"), fs::path(db.string() + "-shm"), dir_ / "done", dir_ / "q"})
-      fs::remove_all(p);
-    fill_inbox();
+    RemoveDb();
+    for (const auto& p : {dir_ / "done", dir_ / "q", inbox}) fs::remove_all(p);
+    fs::create_directories(inbox);
+    for (int k = 0; k < 3; ++k) fs::copy_file(dir_ / "files" / ("b" + std::to_string(k) + ".csv"), inbox / ("b" + std::to_string(k) + ".csv"));
   };
-  reset();
-  const auto t0 = Clock::now();
-  ASSERT_EQ(Wait(Start(args)), 0);
-  const double full = std::chrono::duration<double>(Clock::now() - t0).count();
-  for (double at : SeededMoments(full, 20261215)) {
-    reset();
-    const pid_t pid = Start(args);
-    std::this_thread::sleep_for(std::chrono::duration<double>(at));
-    kill(pid, SIGKILL);
-    Wait(pid);
-    const std::string when = "batch killed at " + std::to_string(at) + " s of " + std::to_string(full) + " s";
-    const auto partial = Check(db, when);
-    for (const auto& [hash, n] : partial) EXPECT_EQ(n, 1) << when;
-    // Every file is in the inbox or done (none lost, none in quarantine).
+  auto left = [&](const std::string& when) {
     std::size_t seen = 0;
     for (const auto& d : {inbox, dir_ / "done"})
       if (fs::exists(d))
         for ([[maybe_unused]] const auto& e : fs::directory_iterator(d)) ++seen;
     EXPECT_EQ(seen, 3u) << when;
-    ASSERT_EQ(Wait(Start(args)), 0) << when;
-    const auto stored = Check(db, when + ", rerun");
-    EXPECT_EQ(stored.size(), 3u) << when;
-    for (const auto& [hash, n] : stored) EXPECT_EQ(n, 1) << when;
-  }
+    EXPECT_FALSE(fs::exists(dir_ / "q") && !fs::is_empty(dir_ / "q")) << when;
+  };
+  std::vector<trackwave::testing::Step> steps{{"database migrated", 1}, {"files settled", 1}};
+  for (int k : {1, 3})
+    for (const char* name : {"file read", "psds done", "analysis done", "read file taken", "run stored", "analysis taken",
+                             "analysis stored", "psds taken", "results stored", "committed", "file handed on"})
+      steps.push_back({name, k});
+  KillAtEachStep(steps, args, 3, reset, left);
 }
 
 TEST_F(Crash, TwoWritersAtOnceBothSucceedOrOneIsToldTheDatabaseIsLocked) {

@@ -229,7 +229,8 @@ TEST_F(QueryCommands, ABadBusyTimeoutIsAUsageError) {
 // Item 4 (repro 9): a database in a directory the user cannot write (a backup on a read-only
 // mount) is read by the read-only commands: opened immutable when no write-ahead log holds
 // commits; a non-empty -wal there is refused, naming it. Needs a user the directory refuses:
-// run as root, the commands run as nobody; as another user, the directory's mode does it.
+// run as root, the commands run as nobody (from a copy of the binary it can reach, wherever
+// the checkout lives); as another user, the directory's mode does it.
 TEST_F(QueryCommands, ReadOnlyCommandsReadADatabaseInAReadOnlyDirectory) {
   const fs::path ro = dir_ / "ro";
   fs::create_directories(ro);
@@ -254,16 +255,20 @@ TEST_F(QueryCommands, ReadOnlyCommandsReadADatabaseInAReadOnlyDirectory) {
   }
   fs::copy_file(dir_ / "w.db-wal", walled + "-wal", fs::copy_options::overwrite_existing);
   fs::remove(walled + "-shm");
-  std::string as;  // the user the commands run as
+  std::string as, exe = TRACKWAVE_EXE;  // the user the commands run as, and its binary
   if (::geteuid() == 0) {
-    ASSERT_EQ(std::system(("chown -R nobody " + dir_.string()).c_str()), 0);
     as = "runuser -u nobody -- ";
+    exe = trackwave::testing::ExeForUser(as, dir_ / "bin");
+    if (exe.empty())
+      GTEST_SKIP() << "nobody cannot run a copy of trackwave in " << (dir_ / "bin")
+                   << ": a directory above it is closed to other users; set TMPDIR to one every user can reach";
+    ASSERT_EQ(std::system(("chown -R nobody " + dir_.string()).c_str()), 0);
   }
   fs::permissions(ro, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read |
                           fs::perms::group_exec | fs::perms::others_read | fs::perms::others_exec);
   auto run_as = [&](const std::string& args) {
     // RunTrackwave puts the binary after `env`: the user switch goes there.
-    return Run(args, as);
+    return trackwave::testing::RunTrackwave(args, dir_, as, exe);
   };
   auto r = run_as("runs --db " + db);
   EXPECT_EQ(r.status, 0) << r.err;
