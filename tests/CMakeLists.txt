@@ -34,8 +34,8 @@ add_test(NAME filter_response_matches_scipy
   WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
 
 # The report's parts from hand-made inputs (plot layout, number formats, sections, strip, rails).
-trackwave_test(report_test SOURCES report/report_test.cpp LIBS trackwave::report)
-target_include_directories(report_test PRIVATE ${PROJECT_SOURCE_DIR}/src/report)  # svg.hpp, sections.hpp: private
+trackwave_test(report_test SOURCES report/report_test.cpp report/html_parts_test.cpp LIBS trackwave::report)
+target_include_directories(report_test PRIVATE ${PROJECT_SOURCE_DIR}/src/report)  # svg.hpp, sections.hpp, html_parts.hpp: private
 # The HTML report in Debian's chromium, headless (tools/setup.sh installs it).
 add_test(NAME report_in_browser
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report/browser_test.py $<TARGET_FILE:trackwave> ${PROJECT_SOURCE_DIR})

@@ -9,6 +9,7 @@
 #include <map>
 #include <set>
 
+#include "html_parts.hpp"
 #include "sections.hpp"
 #include "svg.hpp"
 #include "trackwave/core/numbers.hpp"
@@ -661,27 +662,31 @@ std::string SectionTables(const ReportInput& in) {
 
 }  // namespace
 
-std::string RenderHtml(const ReportInput& in) {
-  std::string h;
-  h.reserve(1 << 20);
-  const std::string where = fmt::format("line {}{}", in.line.empty() ? "(unnamed)" : in.line,
-                                        in.track.empty() ? "" : ", track " + in.track);
-  h += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
+namespace detail {
+
+ChainageRange RunRange(const TrackRecord& rec) {
+  double c0 = rec.segments.empty() ? 0 : rec.segments.front().start_chainage_m;
+  double c1 = rec.segments.empty() ? 1 : rec.segments.back().end_chainage_m();
+  if (!(c1 > c0)) c1 = c0 + 1;
+  return {c0, c1};
+}
+
+std::string Where(const ReportInput& in) {
+  return fmt::format("line {}{}", in.line.empty() ? "(unnamed)" : in.line, in.track.empty() ? "" : ", track " + in.track);
+}
+
+std::string DocumentHead(const ReportInput& in) {
+  std::string h = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
   h += "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; style-src 'unsafe-inline'; "
        "script-src 'unsafe-inline'; img-src data:\">\n";
-  h += fmt::format("<title>trackwave report: {} ({})</title>\n<style>{}</style>\n</head>\n<body>\n", Escape(where),
+  h += fmt::format("<title>trackwave report: {} ({})</title>\n<style>{}</style>\n</head>\n<body>\n", Escape(Where(in)),
                    Escape(in.date.empty() ? "undated" : in.date), Css());
+  return h;
+}
 
-  // Header.
-  h += fmt::format("<h1>Long-wave track geometry: {}</h1>\n", Escape(where));
-  h += fmt::format("<p class=\"sub\">Run {} recorded {} by {}; analysed {} by trackwave {}. Report generated {}.</p>\n",
-                   in.run_id, Escape(in.date.empty() ? "(no date)" : in.date),
-                   Escape(in.vehicle.empty() ? "(vehicle not given)" : in.vehicle), Escape(in.analysed_at),
-                   Escape(in.tool_version), Escape(in.generated_at));
-  double c0 = in.record.segments.empty() ? 0 : in.record.segments.front().start_chainage_m;
-  double c1 = in.record.segments.empty() ? 1 : in.record.segments.back().end_chainage_m();
-  if (!(c1 > c0)) c1 = c0 + 1;
-  h += "<div class=\"cols\"><div><table class=\"meta\">\n";
+std::string RunMetaTable(const ReportInput& in, ChainageRange run) {
+  const double c0 = run.c0, c1 = run.c1;
+  std::string h = "<table class=\"meta\">\n";
   h += Meta("Line / track", Escape(in.line) + " / " + Escape(in.track));
   h += Meta("Recorded", Escape(in.date.empty() ? "(no date)" : in.date) +
                             (in.measurement_system.empty() ? "" : ", " + Escape(in.measurement_system)));
@@ -696,7 +701,34 @@ std::string RenderHtml(const ReportInput& in) {
   std::string reps;
   for (const auto& r : in.repairs) reps += fmt::format("{}: {} ({})<br>", Escape(r.kind), Escape(r.detail), r.count);
   h += Meta("Repairs", reps.empty() ? "none" : reps);
-  h += "</table></div><div><table class=\"meta\">\n";
+  return h + "</table>";
+}
+
+std::string ResponseScoringMeta(const ReportInput& in) {
+  if (!in.response)
+    return Meta("Response scoring", "not done (trackwave analyze --vehicle scores the predicted carbody acceleration)");
+  const auto& r = *in.response;
+  std::size_t scored = 0;
+  std::map<std::string, int> unscored;  // by status text (in its order): outside_model and not_converged apart
+  for (const auto& sr : r.sections) {
+    scored += sr.status == response::SectionStatus::kScored;
+    if (sr.status != response::SectionStatus::kScored) ++unscored[ToString(sr.status)];
+  }
+  std::string why;
+  for (const auto& [status, count] : unscored)
+    why += fmt::format("{}{} {}", why.empty() ? " (not scored: " : ", ", count, Escape(status));
+  if (!why.empty()) why += ")";
+  return Meta("Response scoring",
+              fmt::format("{} over the measured geometry, {} engine, {} track, band {:g}-{:g} m; allowable carbody "
+                          "acceleration {} vertical, {} lateral{}; {} of {} sections scored{}",
+                          Escape(r.vehicle), Escape(r.engine), Escape(r.track), r.band_min_m, r.band_max_m,
+                          Acc(r.allowable_z_ms2), Acc(r.allowable_y_ms2),
+                          HasLateral(r) ? "" : " (lateral response not measured: the run has no alignment)", scored,
+                          r.sections.size(), why));
+}
+
+std::string MethodMetaTable(const ReportInput& in) {
+  std::string h = "<table class=\"meta\">\n";
   h += Meta("Thresholds", Escape(in.threshold_source));
   h += Meta("Their provenance", Escape(in.threshold_provenance));
   std::string rows;
@@ -715,45 +747,38 @@ std::string RenderHtml(const ReportInput& in) {
                                        in.filter_response == "squared" ? "gain squared, as a forward-backward IIR filter"
                                                                        : "gain once, -3 dB at the band edges"));
   h += Meta("Sections", fmt::format("{} of {:g} m", in.section_count, in.section_m));
-  if (in.response) {
-    const auto& r = *in.response;
-    std::size_t scored = 0;
-    std::map<std::string, int> unscored;  // by status text (in its order): outside_model and not_converged apart
-    for (const auto& sr : r.sections) {
-      scored += sr.status == response::SectionStatus::kScored;
-      if (sr.status != response::SectionStatus::kScored) ++unscored[ToString(sr.status)];
-    }
-    std::string why;
-    for (const auto& [status, count] : unscored)
-      why += fmt::format("{}{} {}", why.empty() ? " (not scored: " : ", ", count, Escape(status));
-    if (!why.empty()) why += ")";
-    h += Meta("Response scoring",
-              fmt::format("{} over the measured geometry, {} engine, {} track, band {:g}-{:g} m; allowable carbody "
-                          "acceleration {} vertical, {} lateral{}; {} of {} sections scored{}",
-                          Escape(r.vehicle), Escape(r.engine), Escape(r.track), r.band_min_m, r.band_max_m,
-                          Acc(r.allowable_z_ms2), Acc(r.allowable_y_ms2),
-                          HasLateral(r) ? "" : " (lateral response not measured: the run has no alignment)", scored,
-                          r.sections.size(), why));
-  } else {
-    h += Meta("Response scoring", "not done (trackwave analyze --vehicle scores the predicted carbody acceleration)");
-  }
-  h += "</table></div></div>\n";
-  h += SpeedGroupsTable(in);
+  h += ResponseScoringMeta(in);
+  return h + "</table>";
+}
 
-  // Summary.
+std::string RunHeader(const ReportInput& in, ChainageRange run) {
+  std::string h = fmt::format("<h1>Long-wave track geometry: {}</h1>\n", Escape(Where(in)));
+  h += fmt::format("<p class=\"sub\">Run {} recorded {} by {}; analysed {} by trackwave {}. Report generated {}.</p>\n",
+                   in.run_id, Escape(in.date.empty() ? "(no date)" : in.date),
+                   Escape(in.vehicle.empty() ? "(vehicle not given)" : in.vehicle), Escape(in.analysed_at),
+                   Escape(in.tool_version), Escape(in.generated_at));
+  h += "<div class=\"cols\"><div>" + RunMetaTable(in, run) + "</div><div>" + MethodMetaTable(in) + "</div></div>\n";
+  return h + SpeedGroupsTable(in);
+}
+
+std::vector<const ReportFinding*> WorstFirst(const std::vector<ReportFinding>& findings) {
+  std::vector<const ReportFinding*> worst;
+  for (const auto& f : findings) worst.push_back(&f);
+  std::stable_sort(worst.begin(), worst.end(), [](const ReportFinding* a, const ReportFinding* b) {
+    if (a->finding.severity != b->finding.severity) return a->finding.severity > b->finding.severity;
+    return a->finding.ratio > b->finding.ratio;
+  });
+  return worst;
+}
+
+std::string Summary(const ReportInput& in, const std::vector<const ReportFinding*>& worst) {
   int by_sev[4] = {0, 0, 0, 0};
   std::map<std::string, int> by_kind;
   for (const auto& f : in.findings) {
     by_sev[std::clamp(f.finding.severity, 0, 3)]++;
     by_kind[f.finding.kind]++;
   }
-  std::vector<const ReportFinding*> worst;
-  for (const auto& f : in.findings) worst.push_back(&f);
-  std::stable_sort(worst.begin(), worst.end(), [](const ReportFinding* a, const ReportFinding* b) {
-    if (a->finding.severity != b->finding.severity) return a->finding.severity > b->finding.severity;
-    return a->finding.ratio > b->finding.ratio;
-  });
-  h += "<h2>Summary</h2>\n<div class=\"cards\">";
+  std::string h = "<h2>Summary</h2>\n<div class=\"cards\">";
   for (int s = 3; s >= 1; --s)
     h += fmt::format("<div class=\"card s{}\"><b>{}</b>{}</div>", s, by_sev[s], SeverityLabel(s));
   h += fmt::format("<div class=\"card s0\"><b>{}</b>sections analysed</div></div>\n", in.section_count);
@@ -774,92 +799,102 @@ std::string RenderHtml(const ReportInput& in) {
     h += "</ol>\n";
   }
   for (const auto& w : in.warnings) h += "<p class=\"warn\">Warning: " + Escape(w) + "</p>\n";
+  return h;
+}
 
-  // Overview strip: section scores, gaps and masked stretches, and the sensitive-band signal.
-  h += "<h2>Along the run</h2>\n";
-  {
-    h += ScoreStrip(in, c0, c1);
-    h += "<p class=\"legend\"><span><i style=\"background:#4caf50\"></i>ok</span><span><i style=\"background:#f2c500\"></i>"
-         "watch</span><span><i style=\"background:#f57c00\"></i>action</span><span><i style=\"background:#d32f2f\"></i>"
-         "urgent</span><span><i style=\"background:#222\"></i>gap (no data)</span><span><i style=\"background:#888\"></i>"
-         "masked samples</span><span><i style=\"background:#bdbdbd\"></i>not assessable (long-wave score beyond the "
-         "run's content)</span>";
-    if (in.response)
-      h += "<span><i style=\"background:#9aa3ad\"></i>lead-in / lead-out: response not scored</span><span><i "
-           "style=\"background:#d5d9de\"></i>response not scored (no data, no speed, outside the model, not "
-           "converged)</span>";
-    h += "<span>white: not analysed</span></p>\n";
-    // The sensitive band of the most common section speed, both rails, whole run.
-    std::map<std::pair<double, double>, int> bands;
-    for (const auto& s : in.stats)
-      if (s.band == "sensitive") bands[{s.min_wavelength_m, s.max_wavelength_m}]++;
-    if (!bands.empty()) {
-      const auto best = std::max_element(bands.begin(), bands.end(), [](auto& a, auto& b) { return a.second < b.second; })->first;
-      const dsp::Band band{"sensitive", best.first, best.second};
-      const double lambda = std::sqrt(best.first * best.second);
-      double amp = std::nan("");
-      for (const auto* rows : {&in.thresholds.rows, &in.thresholds.model_rows})
-        for (const auto& r : *rows)
-          if (std::abs(r.sensitive_wavelength_m - lambda) < 1e-6 * lambda) amp = units::MToMm(r.management_amplitude_m);
-      Plot p(kWide, 250);
-      double ymax = std::isfinite(amp) ? 1.3 * amp : 1;
-      int rail = 0;
-      for (Channel c : {Channel::kLlLeft, Channel::kLlRight}) {
-        if (!in.record.Has(c)) continue;
-        auto s = Decimated(Extract(in.record, c, c0, c1, band), c0, c1, p.PlotColumns(),
-                           fmt::format("{} {:g}-{:g} m", RailName(c), best.first, best.second), kRail[rail++], 0.9);
-        ymax = std::max(ymax, 1.1 * AbsMax(s.y));
-        p.Add(std::move(s));
-      }
-      p.XAxis("chainage [km+m]", c0, c1);
-      p.XTickFormat(KmPlusM);
-      p.YAxis("longitudinal level [mm]", -ymax, ymax);
-      if (std::isfinite(amp)) {
-        p.Add(Rule{true, amp, "#d32f2f", fmt::format("+{:g} mm management amplitude", amp)});
-        p.Add(Rule{true, -amp, "#d32f2f", fmt::format("-{:g} mm", amp)});
-      }
-      for (const auto& [a, b] : Holes(in.record, true)) p.Add(Span{a, b, "#222", "", 0.25});
-      h += "<figure>" +
-           p.Render("overview", fmt::format("Longitudinal level in the sensitive band around lambda_s = {:g} m (min/max per pixel)", lambda),
-                    "sensitive band signal along the run") +
-           "</figure>\n";
-    }
+std::string StripLegend(bool with_response) {
+  std::string h =
+      "<p class=\"legend\"><span><i style=\"background:#4caf50\"></i>ok</span><span><i style=\"background:#f2c500\"></i>"
+      "watch</span><span><i style=\"background:#f57c00\"></i>action</span><span><i style=\"background:#d32f2f\"></i>"
+      "urgent</span><span><i style=\"background:#222\"></i>gap (no data)</span><span><i style=\"background:#888\"></i>"
+      "masked samples</span><span><i style=\"background:#bdbdbd\"></i>not assessable (long-wave score beyond the "
+      "run's content)</span>";
+  if (with_response)
+    h += "<span><i style=\"background:#9aa3ad\"></i>lead-in / lead-out: response not scored</span><span><i "
+         "style=\"background:#d5d9de\"></i>response not scored (no data, no speed, outside the model, not "
+         "converged)</span>";
+  return h + "<span>white: not analysed</span></p>\n";
+}
+
+std::string SensitiveBandPlot(const ReportInput& in, ChainageRange run) {
+  const double c0 = run.c0, c1 = run.c1;
+  // The sensitive band of the most common section speed, both rails, whole run.
+  std::map<std::pair<double, double>, int> bands;
+  for (const auto& s : in.stats)
+    if (s.band == "sensitive") bands[{s.min_wavelength_m, s.max_wavelength_m}]++;
+  if (bands.empty()) return "";
+  const auto best = std::max_element(bands.begin(), bands.end(), [](auto& a, auto& b) { return a.second < b.second; })->first;
+  const dsp::Band band{"sensitive", best.first, best.second};
+  const double lambda = std::sqrt(best.first * best.second);
+  double amp = std::nan("");
+  for (const auto* rows : {&in.thresholds.rows, &in.thresholds.model_rows})
+    for (const auto& r : *rows)
+      if (std::abs(r.sensitive_wavelength_m - lambda) < 1e-6 * lambda) amp = units::MToMm(r.management_amplitude_m);
+  Plot p(kWide, 250);
+  double ymax = std::isfinite(amp) ? 1.3 * amp : 1;
+  int rail = 0;
+  for (Channel c : {Channel::kLlLeft, Channel::kLlRight}) {
+    if (!in.record.Has(c)) continue;
+    auto s = Decimated(Extract(in.record, c, c0, c1, band), c0, c1, p.PlotColumns(),
+                       fmt::format("{} {:g}-{:g} m", RailName(c), best.first, best.second), kRail[rail++], 0.9);
+    ymax = std::max(ymax, 1.1 * AbsMax(s.y));
+    p.Add(std::move(s));
   }
+  p.XAxis("chainage [km+m]", c0, c1);
+  p.XTickFormat(KmPlusM);
+  p.YAxis("longitudinal level [mm]", -ymax, ymax);
+  if (std::isfinite(amp)) {
+    p.Add(Rule{true, amp, "#d32f2f", fmt::format("+{:g} mm management amplitude", amp)});
+    p.Add(Rule{true, -amp, "#d32f2f", fmt::format("-{:g} mm", amp)});
+  }
+  for (const auto& [a, b] : Holes(in.record, true)) p.Add(Span{a, b, "#222", "", 0.25});
+  return "<figure>" +
+         p.Render("overview", fmt::format("Longitudinal level in the sensitive band around lambda_s = {:g} m (min/max per pixel)", lambda),
+                  "sensitive band signal along the run") +
+         "</figure>\n";
+}
 
-  if (in.response && !in.response->series.empty()) {
-    Plot a = AccelerationPlot(*in.response, c0, c1, kWide, 230);
-    AddLeadSpans(*in.response, a);
-    for (const auto& [x, y] : Holes(in.record, true)) a.Add(Span{x, y, "#222", "", 0.25});
-    h += "<figure>" +
+std::string AccelerationOverview(const ReportInput& in, ChainageRange run) {
+  if (!in.response || in.response->series.empty()) return "";
+  Plot a = AccelerationPlot(*in.response, run.c0, run.c1, kWide, 230);
+  AddLeadSpans(*in.response, a);
+  for (const auto& [x, y] : Holes(in.record, true)) a.Add(Span{x, y, "#222", "", 0.25});
+  return "<figure>" +
          a.Render("acc-overview", "Predicted carbody acceleration along the run (min/max per pixel)",
                   "predicted carbody acceleration along the run") +
          fmt::format("<figcaption>{} at {}, carbody centre; sections at other speeds were scored at their own speed "
                      "(the findings and the per-section values).</figcaption></figure>\n",
                      Escape(in.response->vehicle), SeriesSpeed(*in.response));
-  }
+}
 
-  // Findings table.
-  h += fmt::format("<h2>Findings ({})</h2>\n<p class=\"small\">Click a column to sort. Chainage in the {} frame. {}</p>\n",
-                   in.findings.size(), in.chainage_frame == "aligned" ? "aligned" : "recorded", RailConvention(in));
-  // A finding whose section statistic lies near a record end or gap (near_edge, stored since
-  // db/019): its value is biased by the filter's edge.
-  auto near_edge = [&](const scoring::Finding& f) {
-    const auto band = BandOfLabel(f.band);
-    if (!band) return false;
-    auto same = [](double a, double b) { return std::abs(a - b) <= 1e-6 * std::max(1.0, std::abs(b)); };
-    for (const auto& s : in.stats)
-      if (s.near_edge && s.channel == f.channel && same(s.section_start_m, f.section_start_m) &&
-          same(s.min_wavelength_m, band->min_wavelength_m) && same(s.max_wavelength_m, band->max_wavelength_m))
-        return true;
-    return false;
-  };
+std::string AlongTheRun(const ReportInput& in, ChainageRange run) {
+  // Overview strip: section scores, gaps and masked stretches, and the sensitive-band signal.
+  return "<h2>Along the run</h2>\n" + ScoreStrip(in, run.c0, run.c1) + StripLegend(in.response.has_value()) +
+         SensitiveBandPlot(in, run) + AccelerationOverview(in, run);
+}
+
+bool NearEdge(const ReportInput& in, const scoring::Finding& f) {
+  const auto band = BandOfLabel(f.band);
+  if (!band) return false;
+  auto same = [](double a, double b) { return std::abs(a - b) <= 1e-6 * std::max(1.0, std::abs(b)); };
+  for (const auto& s : in.stats)
+    if (s.near_edge && s.channel == f.channel && same(s.section_start_m, f.section_start_m) &&
+        same(s.min_wavelength_m, band->min_wavelength_m) && same(s.max_wavelength_m, band->max_wavelength_m))
+      return true;
+  return false;
+}
+
+std::string FindingsTable(const ReportInput& in, const std::vector<const ReportFinding*>& worst) {
+  std::string h =
+      fmt::format("<h2>Findings ({})</h2>\n<p class=\"small\">Click a column to sort. Chainage in the {} frame. {}</p>\n",
+                  in.findings.size(), in.chainage_frame == "aligned" ? "aligned" : "recorded", RailConvention(in));
   bool any_near_edge = false;
   h += "<table class=\"findings\"><thead><tr><th>id</th><th>severity</th><th>kind</th><th>channel</th><th>band</th>"
        "<th>chainage</th><th>value</th><th>limit</th><th>ratio</th><th>speed [km/h]</th><th>near edge</th></tr></thead>"
        "<tbody>\n";
   for (const auto* fp : worst) {
     const auto& f = fp->finding;
-    const bool edge = near_edge(f);
+    const bool edge = NearEdge(in, f);
     any_near_edge = any_near_edge || edge;
     h += fmt::format(
         "<tr data-finding-id=\"{0}\"><td class=\"n\"><a href=\"#finding-{0}\">{0}</a></td><td data-v=\"{1}\"><span "
@@ -875,191 +910,276 @@ std::string RenderHtml(const ReportInput& in) {
   if (any_near_edge)
     h += "<p class=\"small\">Near edge: the section lies within the band filter's settling length of a record end "
          "or gap, so its value is biased by the filter's edge; kept and scored (docs/analysis.md).</p>\n";
-  h += SectionTables(in);
+  return h;
+}
 
-  // Details of the worst N.
-  const std::size_t top = std::min(in.top, worst.size());
-  if (top > 0) h += fmt::format("<h2 class=\"pb\">The worst {} findings in detail</h2>\n", top);
-  for (std::size_t k = 0; k < top; ++k) {
-    const auto& f = worst[k]->finding;
-    const long long id = worst[k]->id;
-    const auto window = DetailWindow(in.record, f.chainage_m, 1000.0);
-    const double x0 = window.first, x1 = window.second;
-    h += fmt::format("<div class=\"detail\" id=\"finding-{}\"><h3><span class=\"sev s{}\">{}</span> Finding {}: {} on {} at "
-                     "{}</h3>\n<p class=\"small\">{}</p>\n",
-                     id, f.severity, SeverityLabel(f.severity), id, Escape(f.kind), Escape(RailName(f.channel)),
-                     KmPlusM(f.chainage_m), Escape(f.description));
-    Plot p(kWide, 260);
-    const auto band = BandOfLabel(f.band);
-    double ymax = 0;
-    std::string caption = "Dotted grey lines: section boundaries; shaded: the scored section.";
-    if (IsResponse(f)) {
-      // The geometry the vehicle ran over, in the response band (its limit is an acceleration).
-      const bool lateral = f.channel == Channel::kAccY;
-      const Channel rails[2][2] = {{Channel::kLlLeft, Channel::kLlRight}, {Channel::kAlLeft, Channel::kAlRight}};
-      int rail = 0;
-      for (Channel c : rails[lateral ? 1 : 0]) {
-        if (!in.record.Has(c)) continue;
-        auto s = Decimated(Extract(in.record, c, x0, x1, band), x0, x1, p.PlotColumns(),
-                           RailName(c) + (band ? fmt::format(" {:g}-{:g} m", band->min_wavelength_m,
-                                                                           band->max_wavelength_m)
-                                                             : std::string(" as measured")),
-                           kRail[rail++], 1.2);
-        ymax = std::max(ymax, 1.1 * AbsMax(s.y));
-        p.Add(std::move(s));
-      }
-      caption = "The track geometry the vehicle model ran over, filtered to the response band. " + caption;
-    } else {
-      auto raw = Decimated(Extract(in.record, f.channel, x0, x1, std::nullopt), x0, x1, p.PlotColumns(),
-                           RailName(f.channel) + " as measured", "#9aa3ad", 0.9);
-      ymax = std::max(1.2 * units::MToMm(f.limit_m), 1.1 * AbsMax(raw.y));
-      p.Add(std::move(raw));
-      if (band) {
-        auto filt = Decimated(Extract(in.record, f.channel, x0, x1, band), x0, x1, p.PlotColumns(),
-                              fmt::format("band-filtered {:g}-{:g} m", band->min_wavelength_m, band->max_wavelength_m),
-                              "#1f5fa8", 1.6);
-        ymax = std::max(ymax, 1.1 * AbsMax(filt.y));
-        p.Add(std::move(filt));
-      }
-      const double lim = units::MToMm(f.limit_m);
-      const std::string what = f.kind == "long_wave" ? "management amplitude" : "limit reached";
-      p.Add(Rule{true, lim, "#d32f2f", fmt::format("+{:.2f} mm {}", lim, what)});
-      p.Add(Rule{true, -lim, "#d32f2f", fmt::format("-{:.2f} mm", lim)});
-    }
-    if (!(ymax > 0)) ymax = 1;
-    auto boundaries = [&](Plot& q) {
-      for (double b = std::ceil(x0 / in.section_m) * in.section_m; b <= x1; b += in.section_m)
-        q.Add(Rule{false, b, "#8892a0", "", true});
-      q.Add(Span{f.section_start_m, f.section_end_m, kSeverityColour[std::clamp(f.severity, 0, 3)], "scored section", 0.08});
-      q.Add(Rule{false, f.chainage_m, "#d32f2f", "peak", false});
-    };
-    boundaries(p);
-    p.XAxis("chainage [km+m]", x0, x1);
-    p.XTickFormat(KmPlusM);
-    const bool level = IsResponse(f) ? f.channel != Channel::kAccY : IsLongitudinalLevel(f.channel);
-    p.YAxis(level ? "longitudinal level [mm]" : "alignment [mm]", -ymax, ymax);
-    h += "<figure>" +
+}  // namespace detail
+
+namespace {
+
+// The section boundaries around a finding, its scored section and its peak.
+void AddSectionMarks(const ReportInput& in, const scoring::Finding& f, double x0, double x1, Plot& q) {
+  for (double b = std::ceil(x0 / in.section_m) * in.section_m; b <= x1; b += in.section_m)
+    q.Add(Rule{false, b, "#8892a0", "", true});
+  q.Add(Span{f.section_start_m, f.section_end_m, kSeverityColour[std::clamp(f.severity, 0, 3)], "scored section", 0.08});
+  q.Add(Rule{false, f.chainage_m, "#d32f2f", "peak", false});
+}
+
+// The geometry a response finding's vehicle ran over, in the response band (its limit is an
+// acceleration); returns the plot's half-height [mm].
+double AddResponseGeometry(const ReportInput& in, const scoring::Finding& f, double x0, double x1, Plot& p) {
+  const auto band = BandOfLabel(f.band);
+  double ymax = 0;
+  const bool lateral = f.channel == Channel::kAccY;
+  const Channel rails[2][2] = {{Channel::kLlLeft, Channel::kLlRight}, {Channel::kAlLeft, Channel::kAlRight}};
+  int rail = 0;
+  for (Channel c : rails[lateral ? 1 : 0]) {
+    if (!in.record.Has(c)) continue;
+    auto s = Decimated(Extract(in.record, c, x0, x1, band), x0, x1, p.PlotColumns(),
+                       RailName(c) + (band ? fmt::format(" {:g}-{:g} m", band->min_wavelength_m,
+                                                                       band->max_wavelength_m)
+                                                         : std::string(" as measured")),
+                       kRail[rail++], 1.2);
+    ymax = std::max(ymax, 1.1 * AbsMax(s.y));
+    p.Add(std::move(s));
+  }
+  return ymax;
+}
+
+// A geometry finding's channel as measured and band-filtered, with its limit; returns the
+// plot's half-height [mm].
+double AddGeometryAndLimit(const ReportInput& in, const scoring::Finding& f, double x0, double x1, Plot& p) {
+  const auto band = BandOfLabel(f.band);
+  auto raw = Decimated(Extract(in.record, f.channel, x0, x1, std::nullopt), x0, x1, p.PlotColumns(),
+                       RailName(f.channel) + " as measured", "#9aa3ad", 0.9);
+  double ymax = std::max(1.2 * units::MToMm(f.limit_m), 1.1 * AbsMax(raw.y));
+  p.Add(std::move(raw));
+  if (band) {
+    auto filt = Decimated(Extract(in.record, f.channel, x0, x1, band), x0, x1, p.PlotColumns(),
+                          fmt::format("band-filtered {:g}-{:g} m", band->min_wavelength_m, band->max_wavelength_m),
+                          "#1f5fa8", 1.6);
+    ymax = std::max(ymax, 1.1 * AbsMax(filt.y));
+    p.Add(std::move(filt));
+  }
+  const double lim = units::MToMm(f.limit_m);
+  const std::string what = f.kind == "long_wave" ? "management amplitude" : "limit reached";
+  p.Add(Rule{true, lim, "#d32f2f", fmt::format("+{:.2f} mm {}", lim, what)});
+  p.Add(Rule{true, -lim, "#d32f2f", fmt::format("-{:.2f} mm", lim)});
+  return ymax;
+}
+
+// The signal around a finding, from x0 to x1.
+std::string DetailSignalPlot(const ReportInput& in, const scoring::Finding& f, long long id, double x0, double x1) {
+  Plot p(kWide, 260);
+  std::string caption = "Dotted grey lines: section boundaries; shaded: the scored section.";
+  double ymax = 0;
+  if (IsResponse(f)) {
+    ymax = AddResponseGeometry(in, f, x0, x1, p);
+    caption = "The track geometry the vehicle model ran over, filtered to the response band. " + caption;
+  } else {
+    ymax = AddGeometryAndLimit(in, f, x0, x1, p);
+  }
+  if (!(ymax > 0)) ymax = 1;
+  AddSectionMarks(in, f, x0, x1, p);
+  p.XAxis("chainage [km+m]", x0, x1);
+  p.XTickFormat(KmPlusM);
+  const bool level = IsResponse(f) ? f.channel != Channel::kAccY : IsLongitudinalLevel(f.channel);
+  p.YAxis(level ? "longitudinal level [mm]" : "alignment [mm]", -ymax, ymax);
+  return "<figure>" +
          p.Render(fmt::format("f{}", id), fmt::format("The signal from {} to {} (finding at {})", KmPlusM(x0), KmPlusM(x1), KmPlusM(f.chainage_m)),
                   "signal around the finding") +
          "<figcaption>" + caption + "</figcaption></figure>\n";
-    if (in.response) {
-      const auto& r = *in.response;
-      for (const auto& sr : r.sections)
-        if (f.chainage_m >= sr.section_start_m && f.chainage_m < sr.section_end_m) {
-          if (sr.status == response::SectionStatus::kScored)
-            h += fmt::format("<p>Predicted carbody acceleration in this section ({}, {} engine, {:.0f} km/h): vertical "
-                             "<b>{}</b> (allowable {}), lateral {} (allowable {}), Sperling Wz {:.2f}.</p>\n",
-                             Escape(r.vehicle), Escape(r.engine), sr.speed_kmh, Acc(sr.max_acc_z_ms2),
-                             Acc(r.allowable_z_ms2), LateralText(sr.max_acc_y_ms2), Acc(r.allowable_y_ms2),
-                             sr.sperling_wz_z);
-          else
-            h += fmt::format("<p>Predicted carbody acceleration: this section was not scored ({}).</p>\n",
-                             Escape(ToString(sr.status)));
-        }
-      Plot a = AccelerationPlot(r, x0, x1, kWide, 230);
-      AddLeadSpans(r, a);
-      boundaries(a);
-      h += "<figure>" +
-           a.Render(fmt::format("a{}", id), fmt::format("Predicted carbody acceleration around {}", KmPlusM(f.chainage_m)),
-                    "predicted carbody acceleration around the finding") +
-           fmt::format("<figcaption>{} over the measured geometry ({} band {:g}-{:g} m, {} track, {} engine) at {}, at "
-                       "the carbody centre; dashed: the allowable accelerations.</figcaption></figure>\n",
-                       Escape(r.vehicle), "response", r.band_min_m, r.band_max_m, Escape(r.track), Escape(r.engine),
-                       SeriesSpeed(r));
-    }
-    // The finding's own metric: the acceleration of a response finding, else the long-wave peak.
-    const std::string metric = !IsResponse(f) ? "long_wave_peak_mm"
-                               : f.channel == Channel::kAccY ? "carbody_acc_y_ms2"
-                                                              : "carbody_acc_z_ms2";
-    for (const auto& t : in.trends)
-      if (t.metric == metric && f.chainage_m >= t.section_start_m && f.chainage_m < t.section_end_m &&
-          t.values.size() >= 2)
-        h += "<figure>" + TrendPlot(t, fmt::format("t{}", id), 640) + "<figcaption>" + TrendCaption(t) +
-             "</figcaption></figure>\n";
-    h += "</div>\n";
-  }
+}
 
-  // PSD against the reference spectrum.
-  {
-    h += "<h2 class=\"pb\">Spectrum against the reference</h2>\n";
-    const auto& model = dsp::FindSpectrumModel(in.reference_spectrum);
-    Plot p(kWide, 360);
-    double fmin = 1.0 / 400, fmax = 0.5;
-    int rail = 0;
-    double dmin = 1e300, dmax = 0;
-    std::string used;
-    for (Channel c : {Channel::kLlLeft, Channel::kLlRight}) {
-      if (!in.record.Has(c)) continue;
-      std::vector<dsp::SignalPiece> pieces;
-      std::size_t longest = 0;
-      for (const auto& seg : in.record.segments) {
-        pieces.push_back({seg.channels.at(c).data(), seg.size()});
-        longest = std::max(longest, seg.size());
-      }
-      const double h_m = in.record.segments.front().spacing_m;
-      dsp::WelchOptions wo;
-      wo.segment_samples = std::min<std::size_t>(longest, static_cast<std::size_t>(std::llround(800.0 / h_m)));
-      wo.overlap_samples = wo.segment_samples / 2;
-      try {
-        const auto psd = dsp::WelchPsd(pieces, h_m, wo);
-        Series s;
-        s.label = fmt::format("{} (Welch, {:g} m windows, {} used)", RailName(c),
-                              static_cast<double>(wo.segment_samples) * h_m, psd.windows_used);
-        s.colour = kRail[rail++];
-        s.width = 1.1;
-        for (std::size_t i = 1; i < psd.frequency_cpm.size(); ++i) {
-          const double fq = psd.frequency_cpm[i];
-          if (fq < fmin || fq > fmax) continue;
-          s.x.push_back(fq);
-          s.y.push_back(psd.density[i] * 1e6);  // m^2/(c/m) -> mm^2/(c/m)
-          if (psd.density[i] > 0) {
-            dmin = std::min(dmin, psd.density[i] * 1e6);
-            dmax = std::max(dmax, psd.density[i] * 1e6);
-          }
-        }
-        used += std::string(used.empty() ? "" : ", ") + std::string(Info(c).name);
-        p.Add(std::move(s));
-      } catch (const std::exception& e) {
-        h += "<p class=\"warn\">" + Escape(std::string(Info(c).name) + ": no PSD: " + e.what()) + "</p>\n";
-      }
+// The predicted carbody acceleration of the finding's section, and its plot from x0 to x1.
+std::string DetailResponse(const ReportInput& in, const scoring::Finding& f, long long id, double x0, double x1) {
+  if (!in.response) return "";
+  const auto& r = *in.response;
+  std::string h;
+  for (const auto& sr : r.sections)
+    if (f.chainage_m >= sr.section_start_m && f.chainage_m < sr.section_end_m) {
+      if (sr.status == response::SectionStatus::kScored)
+        h += fmt::format("<p>Predicted carbody acceleration in this section ({}, {} engine, {:.0f} km/h): vertical "
+                         "<b>{}</b> (allowable {}), lateral {} (allowable {}), Sperling Wz {:.2f}.</p>\n",
+                         Escape(r.vehicle), Escape(r.engine), sr.speed_kmh, Acc(sr.max_acc_z_ms2),
+                         Acc(r.allowable_z_ms2), LateralText(sr.max_acc_y_ms2), Acc(r.allowable_y_ms2),
+                         sr.sperling_wz_z);
+      else
+        h += fmt::format("<p>Predicted carbody acceleration: this section was not scored ({}).</p>\n",
+                         Escape(ToString(sr.status)));
     }
-    Series ref;
-    ref.label = model.name + " (reference)";
-    ref.colour = "#222";
-    ref.dashed = true;
-    ref.width = 1.8;
-    for (double lf = std::log10(std::max(fmin, 1.0 / model.max_wavelength_m)); lf <= std::log10(std::min(fmax, 1.0 / model.min_wavelength_m)); lf += 0.02) {
-      const double fq = std::pow(10.0, lf);
-      ref.x.push_back(fq);
-      ref.y.push_back(model.Density(fq) * 1e6);
-      dmin = std::min(dmin, ref.y.back());
-      dmax = std::max(dmax, ref.y.back());
+  Plot a = AccelerationPlot(r, x0, x1, kWide, 230);
+  AddLeadSpans(r, a);
+  AddSectionMarks(in, f, x0, x1, a);
+  return h + "<figure>" +
+         a.Render(fmt::format("a{}", id), fmt::format("Predicted carbody acceleration around {}", KmPlusM(f.chainage_m)),
+                  "predicted carbody acceleration around the finding") +
+         fmt::format("<figcaption>{} over the measured geometry ({} band {:g}-{:g} m, {} track, {} engine) at {}, at "
+                     "the carbody centre; dashed: the allowable accelerations.</figcaption></figure>\n",
+                     Escape(r.vehicle), "response", r.band_min_m, r.band_max_m, Escape(r.track), Escape(r.engine),
+                     SeriesSpeed(r));
+}
+
+// The trend of the finding's own metric at its section (the acceleration of a response
+// finding, else the long-wave peak), when the line has runs enough for one.
+std::string DetailTrends(const ReportInput& in, const scoring::Finding& f, long long id) {
+  const std::string metric = !IsResponse(f) ? "long_wave_peak_mm"
+                             : f.channel == Channel::kAccY ? "carbody_acc_y_ms2"
+                                                            : "carbody_acc_z_ms2";
+  std::string h;
+  for (const auto& t : in.trends)
+    if (t.metric == metric && f.chainage_m >= t.section_start_m && f.chainage_m < t.section_end_m &&
+        t.values.size() >= 2)
+      h += "<figure>" + TrendPlot(t, fmt::format("t{}", id), 640) + "<figcaption>" + TrendCaption(t) +
+           "</figcaption></figure>\n";
+  return h;
+}
+
+// The Welch PSD of channel `c` over the whole record, between fmin and fmax [1/m], as a
+// series in mm^2/(1/m); widens [dmin, dmax] to its positive densities.
+Series PsdSeries(const TrackRecord& rec, Channel c, double fmin, double fmax, const char* colour, double& dmin,
+                 double& dmax) {
+  std::vector<dsp::SignalPiece> pieces;
+  std::size_t longest = 0;
+  for (const auto& seg : rec.segments) {
+    pieces.push_back({seg.channels.at(c).data(), seg.size()});
+    longest = std::max(longest, seg.size());
+  }
+  const double h_m = rec.segments.front().spacing_m;
+  dsp::WelchOptions wo;
+  wo.segment_samples = std::min<std::size_t>(longest, static_cast<std::size_t>(std::llround(800.0 / h_m)));
+  wo.overlap_samples = wo.segment_samples / 2;
+  const auto psd = dsp::WelchPsd(pieces, h_m, wo);
+  Series s;
+  s.label = fmt::format("{} (Welch, {:g} m windows, {} used)", RailName(c),
+                        static_cast<double>(wo.segment_samples) * h_m, psd.windows_used);
+  s.colour = colour;
+  s.width = 1.1;
+  for (std::size_t i = 1; i < psd.frequency_cpm.size(); ++i) {
+    const double fq = psd.frequency_cpm[i];
+    if (fq < fmin || fq > fmax) continue;
+    s.x.push_back(fq);
+    s.y.push_back(psd.density[i] * 1e6);  // m^2/(c/m) -> mm^2/(c/m)
+    if (psd.density[i] > 0) {
+      dmin = std::min(dmin, psd.density[i] * 1e6);
+      dmax = std::max(dmax, psd.density[i] * 1e6);
     }
-    p.Add(std::move(ref));
-    if (!(dmax > 0)) dmin = 1e-6, dmax = 1;
-    p.XAxis("spatial frequency [1/m]  (wavelength = 1 / frequency)", fmin, fmax, true);
-    p.YAxis("PSD [mm^2 / (1/m)]", std::pow(10.0, std::floor(std::log10(dmin))), std::pow(10.0, std::ceil(std::log10(dmax))), true);
-    p.Add(Span{1.0 / 25, 1.0 / 3, "#4caf50", "D1 3-25 m", 0.10});
-    p.Add(Span{1.0 / 70, 1.0 / 25, "#2196f3", "D2 25-70 m", 0.10});
-    p.Add(Span{1.0 / 150, 1.0 / 70, "#9c27b0", "D3 70-150 m", 0.10});
-    std::map<double, int> lambdas;
-    for (const auto& s : in.stats)
-      if (s.band == "sensitive") lambdas[std::sqrt(s.min_wavelength_m * s.max_wavelength_m)]++;
-    for (const auto& [lambda, n] : lambdas) {
-      p.Add(Span{1.0 / (2 * lambda), 2.0 / lambda, "#d32f2f", "", 0.06});
-      p.Add(Rule{false, 1.0 / lambda, "#d32f2f", fmt::format("lambda_s {:g} m", lambda), true});
+  }
+  return s;
+}
+
+// The reference spectrum between fmin and fmax [1/m] in mm^2/(1/m); widens [dmin, dmax].
+Series ReferenceSeries(const dsp::SpectrumModel& model, double fmin, double fmax, double& dmin, double& dmax) {
+  Series ref;
+  ref.label = model.name + " (reference)";
+  ref.colour = "#222";
+  ref.dashed = true;
+  ref.width = 1.8;
+  for (double lf = std::log10(std::max(fmin, 1.0 / model.max_wavelength_m)); lf <= std::log10(std::min(fmax, 1.0 / model.min_wavelength_m)); lf += 0.02) {
+    const double fq = std::pow(10.0, lf);
+    ref.x.push_back(fq);
+    ref.y.push_back(model.Density(fq) * 1e6);
+    dmin = std::min(dmin, ref.y.back());
+    dmax = std::max(dmax, ref.y.back());
+  }
+  return ref;
+}
+
+// The EN 13848 bands and the sensitive band(s) of the analysis, shaded on the PSD plot.
+void AddSpectrumBands(const ReportInput& in, Plot& p) {
+  p.Add(Span{1.0 / 25, 1.0 / 3, "#4caf50", "D1 3-25 m", 0.10});
+  p.Add(Span{1.0 / 70, 1.0 / 25, "#2196f3", "D2 25-70 m", 0.10});
+  p.Add(Span{1.0 / 150, 1.0 / 70, "#9c27b0", "D3 70-150 m", 0.10});
+  std::map<double, int> lambdas;
+  for (const auto& s : in.stats)
+    if (s.band == "sensitive") lambdas[std::sqrt(s.min_wavelength_m * s.max_wavelength_m)]++;
+  for (const auto& [lambda, n] : lambdas) {
+    p.Add(Span{1.0 / (2 * lambda), 2.0 / lambda, "#d32f2f", "", 0.06});
+    p.Add(Rule{false, 1.0 / lambda, "#d32f2f", fmt::format("lambda_s {:g} m", lambda), true});
+  }
+}
+
+}  // namespace
+
+namespace detail {
+
+std::string FindingDetail(const ReportInput& in, const ReportFinding& finding) {
+  const auto& f = finding.finding;
+  const long long id = finding.id;
+  const auto window = DetailWindow(in.record, f.chainage_m, 1000.0);
+  const double x0 = window.first, x1 = window.second;
+  std::string h = fmt::format("<div class=\"detail\" id=\"finding-{}\"><h3><span class=\"sev s{}\">{}</span> Finding {}: {} on {} at "
+                              "{}</h3>\n<p class=\"small\">{}</p>\n",
+                              id, f.severity, SeverityLabel(f.severity), id, Escape(f.kind), Escape(RailName(f.channel)),
+                              KmPlusM(f.chainage_m), Escape(f.description));
+  h += DetailSignalPlot(in, f, id, x0, x1);
+  h += DetailResponse(in, f, id, x0, x1);
+  h += DetailTrends(in, f, id);
+  return h + "</div>\n";
+}
+
+std::string FindingDetails(const ReportInput& in, const std::vector<const ReportFinding*>& worst) {
+  const std::size_t top = std::min(in.top, worst.size());
+  std::string h;
+  if (top > 0) h += fmt::format("<h2 class=\"pb\">The worst {} findings in detail</h2>\n", top);
+  for (std::size_t k = 0; k < top; ++k) h += FindingDetail(in, *worst[k]);
+  return h;
+}
+
+std::string Spectrum(const ReportInput& in) {
+  std::string h = "<h2 class=\"pb\">Spectrum against the reference</h2>\n";
+  const auto& model = dsp::FindSpectrumModel(in.reference_spectrum);
+  Plot p(kWide, 360);
+  const double fmin = 1.0 / 400, fmax = 0.5;
+  int rail = 0;
+  double dmin = 1e300, dmax = 0;
+  std::string used;
+  for (Channel c : {Channel::kLlLeft, Channel::kLlRight}) {
+    if (!in.record.Has(c)) continue;
+    try {
+      p.Add(PsdSeries(in.record, c, fmin, fmax, kRail[rail], dmin, dmax));
+      ++rail;
+      used += std::string(used.empty() ? "" : ", ") + std::string(Info(c).name);
+    } catch (const std::exception& e) {
+      h += "<p class=\"warn\">" + Escape(std::string(Info(c).name) + ": no PSD: " + e.what()) + "</p>\n";
     }
-    h += "<figure>" + p.Render("psd", "Power spectral density of the longitudinal level", "PSD against the reference spectrum") +
+  }
+  p.Add(ReferenceSeries(model, fmin, fmax, dmin, dmax));
+  if (!(dmax > 0)) dmin = 1e-6, dmax = 1;
+  p.XAxis("spatial frequency [1/m]  (wavelength = 1 / frequency)", fmin, fmax, true);
+  p.YAxis("PSD [mm^2 / (1/m)]", std::pow(10.0, std::floor(std::log10(dmin))), std::pow(10.0, std::ceil(std::log10(dmax))), true);
+  AddSpectrumBands(in, p);
+  return h + "<figure>" + p.Render("psd", "Power spectral density of the longitudinal level", "PSD against the reference spectrum") +
          fmt::format("<figcaption>{}. Reference: {} ({}), valid {:g}-{:g} m. Shaded: the EN 13848 bands D1, D2, D3 and, in "
                      "red, the sensitive band(s) lambda_s/2 to 2 lambda_s scored against the management amplitude. "
                      "Above the reference: rougher than the reference track.</figcaption></figure>\n",
                      Escape(used), Escape(model.description), Escape(model.citation), model.min_wavelength_m,
                      model.max_wavelength_m);
-  }
-  h += "<p class=\"small\">trackwave " + Escape(in.tool_version) +
-       ": long-wavelength track irregularities, method of the reference paper (sensitive wavelength lambda_s = v / f0, "
-       "management amplitude per speed, its Table 3 and equations 5-8). Everything in this file is self-contained.</p>\n";
-  h += "<script>" + SortScript() + "</script>\n</body>\n</html>\n";
+}
+
+std::string DocumentFoot(const ReportInput& in) {
+  return "<p class=\"small\">trackwave " + Escape(in.tool_version) +
+         ": long-wavelength track irregularities, method of the reference paper (sensitive wavelength lambda_s = v / f0, "
+         "management amplitude per speed, its Table 3 and equations 5-8). Everything in this file is self-contained.</p>\n"
+         "<script>" + SortScript() + "</script>\n</body>\n</html>\n";
+}
+
+}  // namespace detail
+
+std::string RenderHtml(const ReportInput& in) {
+  const detail::ChainageRange run = detail::RunRange(in.record);
+  const auto worst = detail::WorstFirst(in.findings);
+  std::string h;
+  h.reserve(1 << 20);
+  h += detail::DocumentHead(in);
+  h += detail::RunHeader(in, run);
+  h += detail::Summary(in, worst);
+  h += detail::AlongTheRun(in, run);
+  h += detail::FindingsTable(in, worst);
+  h += SectionTables(in);
+  h += detail::FindingDetails(in, worst);
+  h += detail::Spectrum(in);
+  h += detail::DocumentFoot(in);
   return h;
 }
 
