@@ -192,41 +192,6 @@ void WarnOfLimitsDropped(const store::Database& db, long long run_id, const Anal
                   file, file));
 }
 
-RunAnalysis AnalyseRun(store::Database& db, long long run_id, const AnalysisPlan& plan) {
-  if (!db.GetRun(run_id)) throw InputError(fmt::format("{}: no run with id {}", db.path(), run_id));
-  RunAnalysis out;
-  out.run_id = run_id;
-  // A run with a stored chainage correction is analysed on aligned chainage, so that its
-  // sections and findings line up with the other runs of its track.
-  bool aligned = false;
-  out.result = AnalyseRecord(LoadAlignedRecord(db, run_id, &aligned), plan);
-  WarnOfLimitsDropped(db, run_id, plan, out.result);
-  out.analysis_id = StoreRunAnalysis(db, run_id, out.result, plan, aligned);
-  return out;
-}
-
-std::vector<RunOutcome> AnalyseRuns(store::Database& db, const std::vector<long long>& run_ids,
-                                    const AnalysisPlan& plan,
-                                    const std::function<void(std::size_t, std::size_t, long long)>& progress) {
-  std::vector<RunOutcome> out;
-  for (std::size_t k = 0; k < run_ids.size(); ++k) {
-    if (progress) progress(k, run_ids.size(), run_ids[k]);
-    RunOutcome o;
-    o.run_id = run_ids[k];
-    try {
-      o.analysis = AnalyseRun(db, run_ids[k], plan);
-    } catch (const InputError& e) {
-      o.error = e.what();
-    } catch (const ConfigError& e) {
-      o.error = e.what();
-    } catch (const NumericalError& e) {
-      o.error = e.what();
-    }
-    out.push_back(std::move(o));
-  }
-  return out;
-}
-
 std::array<int, 4> CountBySeverity(const scoring::AnalysisResult& result) {
   std::array<int, 4> n{0, 0, 0, 0};
   for (const auto& f : result.findings)

@@ -14,6 +14,7 @@
 #include "trackwave/app/fft_wisdom.hpp"
 #include "trackwave/app/ingest.hpp"
 #include "trackwave/app/psd.hpp"
+#include "trackwave/app/response.hpp"
 #include "trackwave/app/tables.hpp"
 #include "trackwave/core/error.hpp"
 #include "trackwave/dsp/welch.hpp"
@@ -173,7 +174,9 @@ TEST_F(App, LimitTablesAreStoredOncePerContent) {
   EXPECT_EQ(LimitsContentSha256(loaded), a.content_sha256);  // the stored rows are the same content
 }
 
-TEST_F(App, AnalyseRunsGoesOnPastABadRun) {
+// What `analyze` runs for each run (app::ScoreRuns): one that fails on its data is reported
+// with the reason, nothing of it stored, and the others go on.
+TEST_F(App, ScoreRunsGoesOnPastABadRun) {
   store::Database db(Db());
   const long long ok = IngestFile(db, Track("ok.csv", 4.4, 350), io::CanonicalProfile()).run_id;
   const long long fast = IngestFile(db, Track("fast.csv", 1.0, 480, 20000), io::CanonicalProfile()).run_id;
@@ -182,7 +185,7 @@ TEST_F(App, AnalyseRunsGoesOnPastABadRun) {
   req.model_thresholds = false;  // a speed without a row is then an error, not a model row
   const auto plan = MakeAnalysisPlan(db, req);
   std::vector<long long> seen;
-  const auto outcomes = AnalyseRuns(db, {fast, 99, ok}, plan, [&](std::size_t, std::size_t, long long id) {
+  const auto outcomes = ScoreRuns(db, {fast, 99, ok}, plan, std::nullopt, [&](std::size_t, std::size_t, long long id) {
     seen.push_back(id);
   });
   EXPECT_EQ(seen, (std::vector<long long>{fast, 99, ok}));
@@ -190,6 +193,7 @@ TEST_F(App, AnalyseRunsGoesOnPastABadRun) {
   EXPECT_FALSE(outcomes[0].analysis);  // no row for 480 km/h
   EXPECT_NE(outcomes[0].error.find("no row for 480.0 km/h"), std::string::npos) << outcomes[0].error;
   EXPECT_FALSE(outcomes[1].analysis);
+  EXPECT_FALSE(outcomes[2].response);  // no response plan
   EXPECT_NE(outcomes[1].error.find("no run with id 99"), std::string::npos);
   ASSERT_TRUE(outcomes[2].analysis);
   // 4.4 mm at the sensitive wavelength against a 4 mm management amplitude: ratio about 1.1

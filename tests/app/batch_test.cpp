@@ -19,6 +19,7 @@
 #include "trackwave/app/ingest.hpp"
 #include "trackwave/app/lock.hpp"
 #include "trackwave/app/merge.hpp"
+#include "trackwave/app/response.hpp"
 #include "trackwave/core/error.hpp"
 #include "trackwave/io/reader.hpp"
 #include "test_support.hpp"
@@ -383,7 +384,9 @@ TEST_F(Batch, ARunWhoseReferenceIsStoredIsAnalysedOnceOnAlignedChainage) {
   ASSERT_TRUE(stored.has_value());
   EXPECT_EQ(stored->chainage_frame, "aligned");
   const auto batch_stats = db.LoadSectionStats(stored->id);
-  const auto again = AnalyseRun(db, id, *options_.analysis);
+  const auto scored = ScoreRuns(db, {id}, *options_.analysis, std::nullopt);  // what analyze does
+  ASSERT_TRUE(scored.at(0).analysis) << scored.at(0).error;
+  const RunAnalysis& again = *scored[0].analysis;
   ASSERT_EQ(batch_stats.size(), again.result.stats.size());
   ASSERT_GT(batch_stats.size(), 100u);
   std::map<std::tuple<Channel, std::string, double>, const scoring::SectionStat*> by_key;

@@ -42,7 +42,8 @@ class Merge : public ::testing::Test {
     for (const auto& f : files) {
       const auto o = IngestFile(db, f, io::CanonicalProfile());
       if (o.duplicate) continue;
-      AnalyseRun(db, o.run_id, plan);
+      const auto scored = ScoreRuns(db, {o.run_id}, plan, std::nullopt);
+      ASSERT_TRUE(scored.at(0).error.empty()) << scored[0].error;
       StorePsds(db, o.run_id, GeometryPsds(o.run->record, {}));
     }
   }

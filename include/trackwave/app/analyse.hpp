@@ -89,22 +89,6 @@ struct RunAnalysis {
 void WarnOfLimitsDropped(const store::Database& db, long long run_id, const AnalysisPlan& plan,
                          scoring::AnalysisResult& result);
 
-/// Loads (on aligned chainage when a correction is stored), analyses and stores one run. Throws InputError when there is no such run.
-RunAnalysis AnalyseRun(store::Database& db, long long run_id, const AnalysisPlan& plan);
-
-struct RunOutcome {
-  long long run_id = 0;
-  std::optional<RunAnalysis> analysis;  ///< empty when the run failed
-  std::string error;                    ///< why it failed
-};
-
-/// Each run on its own: one that fails on its data (InputError, ConfigError such as a speed
-/// without a threshold row, NumericalError) is reported in its outcome, its previous analysis kept, and
-/// the others go on. Database errors stop. `progress(k, n, run_id)` is called before each run.
-std::vector<RunOutcome> AnalyseRuns(store::Database& db, const std::vector<long long>& run_ids,
-                                    const AnalysisPlan& plan,
-                                    const std::function<void(std::size_t, std::size_t, long long)>& progress = {});
-
 /// Counts of findings by severity: [0] unused, [1] watch, [2] action, [3] urgent.
 std::array<int, 4> CountBySeverity(const scoring::AnalysisResult& result);
 
