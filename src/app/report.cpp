@@ -97,6 +97,136 @@ long long ReportRun(const store::Database& db, std::optional<long long> run_id, 
   return best->id;
 }
 
+namespace {
+
+// The run as recorded and as the analysis saw it: its metadata, its record (on aligned
+// chainage when the analysis was), its repairs and its alignment.
+void AddRun(const store::Database& db, const store::RunSummary& run, const store::StoredAnalysis& analysis,
+            report::ReportInput& in) {
+  in.run_id = run.id;
+  in.line = run.line;
+  in.track = run.track;
+  in.date = run.recorded_date;
+  in.vehicle = run.vehicle;
+  in.source_file = run.source_file;
+  in.source_sha256 = run.source_sha256;
+  in.profile = run.profile;
+  in.travel_direction = run.travel_direction;
+  in.ingested_at = run.ingested_at;
+  in.chainage_frame = analysis.chainage_frame;
+  in.record = in.chainage_frame == "aligned" ? LoadAlignedRecord(db, run.id) : db.LoadRecord(run.id);
+  in.repairs = in.record.repairs;
+  if (auto it = in.record.metadata.find("measurement_system"); it != in.record.metadata.end())
+    in.measurement_system = it->second;
+  if (const auto a = db.LoadAlignment(run.id)) {
+    in.alignment = fmt::format("chainage corrected onto run {}{}: offset {:+.2f} m (median of {} control points), "
+                               "correlation {:.2f}, aligned {}",
+                               a->reference_run_id,
+                               a->root_run_id != a->reference_run_id ? fmt::format(" (frame of run {})", a->root_run_id) : "",
+                               a->offset_m, a->correction.points.size(), a->correlation, a->aligned_at);
+    if (in.chainage_frame != "aligned") in.alignment += " (the analysis predates it: analyse again to use it)";
+  }
+}
+
+// How the run was scored: the threshold table and the rows applied, the analysis's
+// configuration (sections, content, speeds, filter), the defect limits.
+void AddMethod(const store::Database& db, const store::StoredAnalysis& analysis, report::ReportInput& in) {
+  in.analysed_at = analysis.analysed_at;
+  in.tool_version = analysis.tool_version;
+  in.threshold_source = analysis.threshold_source;
+  if (analysis.threshold_table_id) {
+    if (auto t = db.LoadThresholdTable(std::to_string(*analysis.threshold_table_id))) {
+      in.thresholds = t->second;
+      in.threshold_provenance = t->second.source;
+    }
+  }
+  if (!analysis.thresholds_json.empty()) AddAppliedThresholds(nlohmann::json::parse(analysis.thresholds_json), in);
+  in.filter_response = analysis.filter_response;
+  try {
+    const auto config = nlohmann::json::parse(analysis.config_json);
+    in.section_m = config.value("section_m", 200.0);
+    in.content = ContentLines(db.LoadRunContent(in.run_id), config);
+    in.min_valid_fraction = config.value("min_valid_fraction", in.min_valid_fraction);
+    in.limits_source = config.value("limits", std::string());
+    if (auto it = config.find("filter_response"); it != config.end() && it->is_string()) in.filter_response = *it;
+    in.speed_source = SpeedSourceText(config);
+  } catch (const nlohmann::json::exception&) {
+    in.warnings.push_back("the analysis' configuration could not be read");
+  }
+  if (analysis.limit_table_id) {
+    in.limits = db.LoadLimitTable(*analysis.limit_table_id);
+    if (const auto prov = db.LimitTableProvenance(*analysis.limit_table_id)) {
+      const auto j = nlohmann::json::parse(prov->second, nullptr, false);
+      in.limits_are_examples = j.is_object() && j.contains("examples") && j["examples"].is_boolean()
+                                   ? j["examples"].get<bool>()
+                                   : LimitsAreExamples("", prov->first);  // stored before the flag was
+    }
+  }
+}
+
+// The response scoring stored with the analysis, if any: its sections, series and warnings.
+void AddResponse(const store::Database& db, const store::StoredAnalysis& analysis, report::ReportInput& in) {
+  const auto resp = db.LoadResponse(in.run_id);
+  if (!resp || resp->analysis_id != analysis.id) return;
+  report::ReportResponse r;
+  r.engine = resp->engine;
+  r.vehicle = resp->vehicle;
+  r.track = resp->track;
+  r.band_min_m = resp->band_min_m;
+  r.band_max_m = resp->band_max_m;
+  r.allowable_z_ms2 = resp->allowable_z_ms2;
+  r.allowable_y_ms2 = resp->allowable_y_ms2;
+  try {
+    for (const auto& w : nlohmann::json::parse(resp->warnings_json)) in.warnings.push_back("response: " + w.get<std::string>());
+  } catch (const nlohmann::json::exception&) {
+    in.warnings.push_back("the response scoring's warnings could not be read");
+  }
+  for (const auto& s : resp->sections)
+    r.sections.push_back({s.section_start_m, s.section_end_m, s.status, units::MsToKmh(s.speed_ms), s.max_acc_z_ms2[0],
+                          s.max_acc_y_ms2[0], s.sperling_wz_z, s.severity});
+  for (auto& s : db.LoadResponseSeries(resp->id))
+    r.series.push_back({s.first_chainage_m, s.direction, s.spacing_m, units::MsToKmh(s.speed_ms), std::move(s.acc_z_ms2),
+                        std::move(s.acc_y_ms2)});
+  in.response = std::move(r);
+}
+
+// The trends of the run's line and track: the long-wave peak, and the accelerations the
+// response findings need; one that cannot be made is a warning.
+void AddTrends(const store::Database& db, const store::RunSummary& run, report::ReportInput& in) {
+  if (run.line.empty()) return;
+  std::vector<std::string> metrics{"long_wave_peak_mm"};
+  if (in.response) {
+    std::set<std::string> acc;  // the acceleration trends the response findings need
+    for (const auto& f : in.findings)
+      if (f.finding.kind == "response")
+        acc.insert(f.finding.channel == Channel::kAccY ? "carbody_acc_y_ms2" : "carbody_acc_z_ms2");
+    metrics.insert(metrics.end(), acc.begin(), acc.end());
+  }
+  for (const auto& metric : metrics) {
+    try {
+      TrendRequest req;
+      req.line = run.line;
+      req.track = run.track;
+      req.section_m = in.section_m;
+      req.metric = metric;
+      const auto trend = ComputeTrend(db, req);
+      if (trend.run_ids.size() < 2) continue;
+      for (const auto& s : trend.sections) {
+        std::vector<std::string> left_out;
+        for (const auto& l : s.left_out) left_out.push_back(fmt::format("run {} ({}) left out: {}", l.run_id, l.date, l.reason));
+        in.trends.push_back({metric, s.section_start_m, s.section_end_m, s.limit, s.values, s.fit, s.fit_from, s.drop_date,
+                             std::move(left_out)});
+      }
+      if (metric != "long_wave_peak_mm")  // e.g. runs scored with another vehicle or direction
+        for (const auto& w : trend.warnings) in.warnings.push_back("trend of " + metric + ": " + w);
+    } catch (const InputError& e) {
+      in.warnings.push_back("no trend of " + metric + ": " + e.what());
+    }
+  }
+}
+
+}  // namespace
+
 report::ReportInput GatherReport(const store::Database& db, long long run_id, const ReportOptions& options) {
   const auto run = db.GetRun(run_id);
   if (!run) throw InputError(fmt::format("{}: no run with id {}", db.path(), run_id));
@@ -105,117 +235,14 @@ report::ReportInput GatherReport(const store::Database& db, long long run_id, co
     throw InputError(fmt::format("run {} has no analysis: run trackwave analyze --db {} --run {} first", run_id,
                                  db.path(), run_id));
   report::ReportInput in;
-  in.run_id = run_id;
-  in.line = run->line;
-  in.track = run->track;
-  in.date = run->recorded_date;
-  in.vehicle = run->vehicle;
-  in.source_file = run->source_file;
-  in.source_sha256 = run->source_sha256;
-  in.profile = run->profile;
-  in.travel_direction = run->travel_direction;
-  in.ingested_at = run->ingested_at;
-  in.chainage_frame = analysis->chainage_frame;
-  in.record = in.chainage_frame == "aligned" ? LoadAlignedRecord(db, run_id) : db.LoadRecord(run_id);
-  in.repairs = in.record.repairs;
-  if (auto it = in.record.metadata.find("measurement_system"); it != in.record.metadata.end())
-    in.measurement_system = it->second;
-  if (const auto a = db.LoadAlignment(run_id)) {
-    in.alignment = fmt::format("chainage corrected onto run {}{}: offset {:+.2f} m (median of {} control points), "
-                               "correlation {:.2f}, aligned {}",
-                               a->reference_run_id,
-                               a->root_run_id != a->reference_run_id ? fmt::format(" (frame of run {})", a->root_run_id) : "",
-                               a->offset_m, a->correction.points.size(), a->correlation, a->aligned_at);
-    if (in.chainage_frame != "aligned") in.alignment += " (the analysis predates it: analyse again to use it)";
-  }
-  in.analysed_at = analysis->analysed_at;
-  in.tool_version = analysis->tool_version;
-  in.threshold_source = analysis->threshold_source;
-  if (analysis->threshold_table_id) {
-    if (auto t = db.LoadThresholdTable(std::to_string(*analysis->threshold_table_id))) {
-      in.thresholds = t->second;
-      in.threshold_provenance = t->second.source;
-    }
-  }
-  if (!analysis->thresholds_json.empty()) AddAppliedThresholds(nlohmann::json::parse(analysis->thresholds_json), in);
-  in.filter_response = analysis->filter_response;
-  try {
-    const auto config = nlohmann::json::parse(analysis->config_json);
-    in.section_m = config.value("section_m", 200.0);
-    in.content = ContentLines(db.LoadRunContent(run_id), config);
-    in.min_valid_fraction = config.value("min_valid_fraction", in.min_valid_fraction);
-    in.limits_source = config.value("limits", std::string());
-    if (auto it = config.find("filter_response"); it != config.end() && it->is_string()) in.filter_response = *it;
-    in.speed_source = SpeedSourceText(config);
-  } catch (const nlohmann::json::exception&) {
-    in.warnings.push_back("the analysis' configuration could not be read");
-  }
-  if (analysis->limit_table_id) {
-    in.limits = db.LoadLimitTable(*analysis->limit_table_id);
-    if (const auto prov = db.LimitTableProvenance(*analysis->limit_table_id)) {
-      const auto j = nlohmann::json::parse(prov->second, nullptr, false);
-      in.limits_are_examples = j.is_object() && j.contains("examples") && j["examples"].is_boolean()
-                                   ? j["examples"].get<bool>()
-                                   : LimitsAreExamples("", prov->first);  // stored before the flag was
-    }
-  }
+  AddRun(db, *run, *analysis, in);
+  AddMethod(db, *analysis, in);
   in.section_count = static_cast<std::size_t>(analysis->section_count);
   in.stats = db.LoadSectionStats(analysis->id);
   for (auto& f : db.QueryFindings(run_id, std::nullopt, 1)) in.findings.push_back({f.id, f.finding});
   in.warnings.insert(in.warnings.end(), analysis->warnings.begin(), analysis->warnings.end());
-  if (const auto resp = db.LoadResponse(run_id); resp && resp->analysis_id == analysis->id) {
-    report::ReportResponse r;
-    r.engine = resp->engine;
-    r.vehicle = resp->vehicle;
-    r.track = resp->track;
-    r.band_min_m = resp->band_min_m;
-    r.band_max_m = resp->band_max_m;
-    r.allowable_z_ms2 = resp->allowable_z_ms2;
-    r.allowable_y_ms2 = resp->allowable_y_ms2;
-    try {
-      for (const auto& w : nlohmann::json::parse(resp->warnings_json)) in.warnings.push_back("response: " + w.get<std::string>());
-    } catch (const nlohmann::json::exception&) {
-      in.warnings.push_back("the response scoring's warnings could not be read");
-    }
-    for (const auto& s : resp->sections)
-      r.sections.push_back({s.section_start_m, s.section_end_m, s.status, units::MsToKmh(s.speed_ms), s.max_acc_z_ms2[0],
-                            s.max_acc_y_ms2[0], s.sperling_wz_z, s.severity});
-    for (auto& s : db.LoadResponseSeries(resp->id))
-      r.series.push_back({s.first_chainage_m, s.direction, s.spacing_m, units::MsToKmh(s.speed_ms), std::move(s.acc_z_ms2),
-                          std::move(s.acc_y_ms2)});
-    in.response = std::move(r);
-  }
-  if (!run->line.empty()) {
-    std::vector<std::string> metrics{"long_wave_peak_mm"};
-    if (in.response) {
-      std::set<std::string> acc;  // the acceleration trends the response findings need
-      for (const auto& f : in.findings)
-        if (f.finding.kind == "response")
-          acc.insert(f.finding.channel == Channel::kAccY ? "carbody_acc_y_ms2" : "carbody_acc_z_ms2");
-      metrics.insert(metrics.end(), acc.begin(), acc.end());
-    }
-    for (const auto& metric : metrics) {
-      try {
-        TrendRequest req;
-        req.line = run->line;
-        req.track = run->track;
-        req.section_m = in.section_m;
-        req.metric = metric;
-        const auto trend = ComputeTrend(db, req);
-        if (trend.run_ids.size() < 2) continue;
-        for (const auto& s : trend.sections) {
-          std::vector<std::string> left_out;
-          for (const auto& l : s.left_out) left_out.push_back(fmt::format("run {} ({}) left out: {}", l.run_id, l.date, l.reason));
-          in.trends.push_back({metric, s.section_start_m, s.section_end_m, s.limit, s.values, s.fit, s.fit_from, s.drop_date,
-                               std::move(left_out)});
-        }
-        if (metric != "long_wave_peak_mm")  // e.g. runs scored with another vehicle or direction
-          for (const auto& w : trend.warnings) in.warnings.push_back("trend of " + metric + ": " + w);
-      } catch (const InputError& e) {
-        in.warnings.push_back("no trend of " + metric + ": " + e.what());
-      }
-    }
-  }
+  AddResponse(db, *analysis, in);
+  AddTrends(db, *run, in);
   in.top = options.top;
   in.reference_spectrum = options.reference_spectrum;
   in.generated_at = store::UtcNowIso8601();
