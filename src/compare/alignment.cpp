@@ -322,100 +322,124 @@ double ChainageCorrection::Invert(double y) const {
   return x;
 }
 
-Alignment AlignRuns(const TrackRecord& run, const TrackRecord& reference, const AlignmentOptions& o) {
-  if (auto why = o.Validate(); !why.empty()) throw ConfigError("alignment: " + why);
-  if (run.segments.empty() || reference.segments.empty()) throw InputError("alignment: a run without samples");
-  Alignment out;
+namespace {
+
+// The geometry channels both runs have; at least one longitudinal level.
+std::vector<Channel> SharedChannels(const TrackRecord& run, const TrackRecord& reference) {
+  std::vector<Channel> out;
   bool level = false;
   for (Channel c : {Channel::kLlLeft, Channel::kLlRight, Channel::kAlLeft, Channel::kAlRight}) {
     if (run.Has(c) && reference.Has(c)) {
-      out.channels.push_back(c);
+      out.push_back(c);
       level = level || IsLongitudinalLevel(c);
     }
   }
   if (!level) throw InputError("alignment: the two runs share no longitudinal-level channel (ll_left, ll_right)");
+  return out;
+}
 
-  // Overlap of the recorded ranges (allowing for the largest offset searched).
+// The overlap of the recorded ranges (allowing for the largest offset searched) [m]; one
+// shorter than a window is an error.
+double Overlap(const TrackRecord& run, const TrackRecord& reference, const AlignmentOptions& o) {
   const double r0 = run.segments.front().start_chainage_m, r1 = run.segments.back().end_chainage_m();
   const double q0 = reference.segments.front().start_chainage_m, q1 = reference.segments.back().end_chainage_m();
-  out.overlap_m = std::max(0.0, std::min(r1, q1 + o.max_offset_m) - std::max(r0, q0 - o.max_offset_m));
-  if (out.overlap_m < o.window_m)
+  const double overlap = std::max(0.0, std::min(r1, q1 + o.max_offset_m) - std::max(r0, q0 - o.max_offset_m));
+  if (overlap < o.window_m)
     throw InputError(fmt::format("alignment: the runs {}: run covers {:.1f}-{:.1f} m, reference "
                                  "{:.1f}-{:.1f} m (searching offsets up to {:g} m; a window needs {:g} m)",
-                                 out.overlap_m > 0 ? fmt::format("overlap by only {:.1f} m", out.overlap_m)
-                                                   : std::string("do not overlap"),
+                                 overlap > 0 ? fmt::format("overlap by only {:.1f} m", overlap)
+                                             : std::string("do not overlap"),
                                  r0, r1, q0, q1, o.max_offset_m, o.window_m));
+  return overlap;
+}
 
-  // The grids of both runs, for the anchor and for the windows; the reference's on a thread of
-  // its own.
-  const std::vector<GridSpec> specs{{o.anchor_grid_m, o.anchor_band_min_m, o.anchor_band_max_m},
-                                    {o.grid_m, o.window_band_min_m, o.window_band_max_m}};
-  const auto launch = o.threads == 1 ? std::launch::deferred : std::launch::async;
-  auto reference_grids = std::async(launch, [&] { return MakeGrids(reference, out.channels, specs, launch); });
-  const auto run_grids = MakeGrids(run, out.channels, specs, launch);
-  const auto ref_grids = reference_grids.get();
-  const Grid &ra = run_grids[0], &qa = ref_grids[0];
-  trace::Mark("align: anchor grids");
+// The best block of the run against the reference: its lag [grid samples], correlation and
+// centre [m].
+struct Anchor {
+  double lag = kNaN, correlation = 0, centre_m = 0;
+};
 
-  // 1. Anchor: each block of the run against the reference, by FFT; the best block wins.
+// 1. Anchor: each block of the run against the reference, by FFT; the best block wins. Sets
+// the anchor's offset and correlation in `out`; no anchor, or one below the threshold, is an error.
+Anchor FindAnchor(const Grid& ra, const Grid& qa, double r0, const AlignmentOptions& o, Alignment& out) {
   const long long base_a = ra.origin - qa.origin;
   const auto block_n = static_cast<std::size_t>(std::llround(o.block_m / o.anchor_grid_m));
   const auto max_lag_a = static_cast<long long>(std::ceil(o.max_offset_m / o.anchor_grid_m));
   const double min_count_a = o.min_valid_fraction * o.window_m / o.anchor_grid_m;
-  double anchor_lag = kNaN, anchor_corr = 0, anchor_centre = r0;
+  Anchor anchor;
+  anchor.centre_m = r0;
   for (std::size_t b0 = 0; b0 < ra.size(); b0 += block_n) {
     std::size_t b1 = std::min(ra.size(), b0 + block_n);
     if (b1 - b0 < block_n / 2 && b0 > 0) b0 = b1 > block_n ? b1 - block_n : 0;  // last short block: take a full one
     const auto [lag, corr] = AnchorSearch(ra, qa, base_a, b0, b1, max_lag_a, min_count_a);
-    if (!std::isnan(lag) && corr > anchor_corr) {
-      anchor_corr = corr;
-      anchor_lag = lag;
-      anchor_centre = (static_cast<double>(ra.origin) + 0.5 * static_cast<double>(b0 + b1)) * o.anchor_grid_m;
+    if (!std::isnan(lag) && corr > anchor.correlation) {
+      anchor.correlation = corr;
+      anchor.lag = lag;
+      anchor.centre_m = (static_cast<double>(ra.origin) + 0.5 * static_cast<double>(b0 + b1)) * o.anchor_grid_m;
     }
     if (b1 == ra.size()) break;
   }
-  out.anchor_correlation = anchor_corr;
-  if (std::isnan(anchor_lag))
+  out.anchor_correlation = anchor.correlation;
+  if (std::isnan(anchor.lag))
     throw InputError(fmt::format("alignment: the runs do not overlap by {:g} m of valid samples within +-{:g} m",
                                  o.min_valid_fraction * o.window_m, o.max_offset_m));
-  out.anchor_offset_m = anchor_lag * o.anchor_grid_m;
-  if (anchor_corr < o.min_correlation)
+  out.anchor_offset_m = anchor.lag * o.anchor_grid_m;
+  if (anchor.correlation < o.min_correlation)
     throw InputError(fmt::format("alignment: correlation {:.2f} (best {:g} m block, offset {:+.1f} m) is below the "
                                  "threshold {:.2f}: not the same track, or too different to trust",
-                                 anchor_corr, o.block_m, out.anchor_offset_m, o.min_correlation));
+                                 anchor.correlation, o.block_m, out.anchor_offset_m, o.min_correlation));
+  return anchor;
+}
 
-  trace::Mark("align: anchored");
-  // 2. Windows, tracked outward from the anchor block: each searches around its neighbour.
-  const Grid &rw = run_grids[1], &qw = ref_grids[1];
-  const long long base = rw.origin - qw.origin;
-  const auto half_n = static_cast<long long>(std::llround(0.5 * o.window_m / o.grid_m));
-  const auto search_n = static_cast<long long>(std::ceil(o.search_m / o.grid_m));
+// The centres of the windows along the run [m], a step apart, the last one at the run's end.
+std::vector<double> WindowCentres(double r0, double r1, const AlignmentOptions& o) {
   std::vector<double> centres;
   for (double c = r0 + 0.5 * o.window_m; c <= r1 - 0.5 * o.window_m + 1e-9; c += o.step_m) centres.push_back(c);
   if (centres.empty()) centres.push_back(0.5 * (r0 + r1));
   if (centres.back() < r1 - 0.5 * o.window_m - 0.25 * o.step_m) centres.push_back(r1 - 0.5 * o.window_m);
-  trace::Mark("align: window grids");
-  const std::size_t start = static_cast<std::size_t>(
-      std::min_element(centres.begin(), centres.end(),
-                       [&](double a, double b) { return std::abs(a - anchor_centre) < std::abs(b - anchor_centre); }) -
-      centres.begin());
-  std::vector<ControlPoint> found(centres.size(), ControlPoint{kNaN, kNaN, 0});
+  return centres;
+}
+
+// 2. The windows of the run, each searched around a predicted offset; `found[k]` is window k's
+// control point (NaN offset until found).
+class WindowSearch {
+ public:
   // Tried and rejected windows, per direction of tracking (the two run on their own threads).
   struct Counts {
     int tried = 0, rejected = 0;
   };
-  auto window = [&](std::size_t k, double predicted_m, Counts& counts) -> bool {
-    const long long mid = std::llround(centres[k] / o.grid_m) - rw.origin;
-    const long long i0 = std::max<long long>(0, mid - half_n), i1 = std::min<long long>(static_cast<long long>(rw.size()), mid + half_n);
-    const long long p = std::llround(predicted_m / o.grid_m);
-    std::vector<double> v(static_cast<std::size_t>(2 * search_n + 1), -2.0);
+
+  WindowSearch(const Grid& rw, const Grid& qw, std::vector<double> centres, const AlignmentOptions& o)
+      : rw_(rw), qw_(qw), o_(o), centres_(std::move(centres)), base_(rw.origin - qw.origin),
+        half_n_(static_cast<long long>(std::llround(0.5 * o.window_m / o.grid_m))),
+        search_n_(static_cast<long long>(std::ceil(o.search_m / o.grid_m))),
+        found_(centres_.size(), ControlPoint{kNaN, kNaN, 0}) {}
+
+  const std::vector<double>& centres() const { return centres_; }
+  const std::vector<ControlPoint>& found() const { return found_; }
+
+  // Outward from window `start` in direction `dir` (+1 from it, -1 from the one before it):
+  // each window searches around its neighbour's offset. The two directions touch disjoint windows.
+  void Track(std::size_t start, int dir, double anchor_offset_m, Counts& counts) {
+    double predicted = anchor_offset_m;
+    for (long long k = static_cast<long long>(start) + (dir > 0 ? 0 : -1); k >= 0 && k < static_cast<long long>(centres_.size()); k += dir) {
+      if (Window(static_cast<std::size_t>(k), predicted, counts)) predicted = found_[static_cast<std::size_t>(k)].offset_m;
+    }
+  }
+
+ private:
+  bool Window(std::size_t k, double predicted_m, Counts& counts) {
+    const long long mid = std::llround(centres_[k] / o_.grid_m) - rw_.origin;
+    const long long i0 = std::max<long long>(0, mid - half_n_), i1 = std::min<long long>(static_cast<long long>(rw_.size()), mid + half_n_);
+    const long long p = std::llround(predicted_m / o_.grid_m);
+    std::vector<double> v(static_cast<std::size_t>(2 * search_n_ + 1), -2.0);
     double best = -2;
     long long best_j = -1;
-    const auto lags = CorrelateLags(rw, qw, base, static_cast<std::size_t>(i0), static_cast<std::size_t>(i1), p - search_n,
-                                    static_cast<std::size_t>(2 * search_n + 1));
-    for (long long j = 0; j <= 2 * search_n; ++j) {
+    const auto lags = CorrelateLags(rw_, qw_, base_, static_cast<std::size_t>(i0), static_cast<std::size_t>(i1), p - search_n_,
+                                    static_cast<std::size_t>(2 * search_n_ + 1));
+    for (long long j = 0; j <= 2 * search_n_; ++j) {
       const Ncc& n = lags[static_cast<std::size_t>(j)];
-      if (n.count < o.min_valid_fraction * static_cast<double>(2 * half_n)) continue;
+      if (n.count < o_.min_valid_fraction * static_cast<double>(2 * half_n_)) continue;
       v[static_cast<std::size_t>(j)] = n.Value();
       if (v[static_cast<std::size_t>(j)] > best) {
         best = v[static_cast<std::size_t>(j)];
@@ -424,7 +448,7 @@ Alignment AlignRuns(const TrackRecord& run, const TrackRecord& reference, const 
     }
     ++counts.tried;
     // A peak on the edge of the search is not a peak: the true one lies outside.
-    if (best_j <= 0 || best_j >= 2 * search_n || best < o.min_correlation) {
+    if (best_j <= 0 || best_j >= 2 * search_n_ || best < o_.min_correlation) {
       ++counts.rejected;
       return false;
     }
@@ -432,26 +456,24 @@ Alignment AlignRuns(const TrackRecord& run, const TrackRecord& reference, const 
     const double ym = v[static_cast<std::size_t>(best_j - 1)], y0 = best, yp = v[static_cast<std::size_t>(best_j + 1)];
     const double den = ym - 2 * y0 + yp;
     const double frac = den < 0 && ym > -2 && yp > -2 ? std::clamp(0.5 * (ym - yp) / den, -0.5, 0.5) : 0.0;
-    found[k] = {centres[k], (static_cast<double>(p - search_n + best_j) + frac) * o.grid_m, best};
+    found_[k] = {centres_[k], (static_cast<double>(p - search_n_ + best_j) + frac) * o_.grid_m, best};
     return true;
-  };
-  // Outward from the anchor in both directions: the two chains touch disjoint windows.
-  auto track = [&](int dir, Counts& counts) {
-    double predicted = out.anchor_offset_m;
-    for (long long k = static_cast<long long>(start) + (dir > 0 ? 0 : -1); k >= 0 && k < static_cast<long long>(centres.size()); k += dir) {
-      if (window(static_cast<std::size_t>(k), predicted, counts)) predicted = found[static_cast<std::size_t>(k)].offset_m;
-    }
-  };
-  Counts up, down;
-  auto backward = std::async(launch, [&] { track(-1, down); });
-  track(+1, up);
-  backward.get();
-  out.windows_tried += up.tried + down.tried;
-  out.windows_rejected += up.rejected + down.rejected;
+  }
+
+  const Grid &rw_, &qw_;
+  const AlignmentOptions& o_;
+  const std::vector<double> centres_;
+  const long long base_, half_n_, search_n_;
+  std::vector<ControlPoint> found_;
+};
+
+// The control points found, without outliers against the median of up to four neighbours
+// (counted as rejected windows in `out`).
+std::vector<ControlPoint> WithoutOutliers(const std::vector<ControlPoint>& found, const AlignmentOptions& o,
+                                          Alignment& out) {
   std::vector<ControlPoint> pts;
   for (const auto& p : found)
     if (!std::isnan(p.offset_m)) pts.push_back(p);
-  // Outliers against the median of up to four neighbours.
   std::vector<ControlPoint> kept;
   for (std::size_t k = 0; k < pts.size(); ++k) {
     std::vector<double> nb;
@@ -463,23 +485,66 @@ Alignment AlignRuns(const TrackRecord& run, const TrackRecord& reference, const 
     }
     kept.push_back(pts[k]);
   }
+  return kept;
+}
+
+// The ends of the run, up to a window beyond the outer control points, follow the slope of
+// the two outer points (an odometer that reads long keeps doing so to the end).
+void ExtendToTheEnds(std::vector<ControlPoint>& kept, double r0, double r1, const AlignmentOptions& o) {
+  if (kept.size() < 2) return;
+  auto extend = [&](const ControlPoint& a, const ControlPoint& b, double to) {
+    const double slope = (b.offset_m - a.offset_m) / (b.chainage_m - a.chainage_m);
+    return ControlPoint{to, b.offset_m + slope * (to - b.chainage_m), b.correlation};
+  };
+  const double lo = std::max(r0, kept.front().chainage_m - o.window_m);
+  const double hi = std::min(r1, kept.back().chainage_m + o.window_m);
+  if (lo < kept.front().chainage_m - 1e-6) kept.insert(kept.begin(), extend(kept[1], kept[0], lo));
+  const std::size_t m = kept.size();
+  if (hi > kept.back().chainage_m + 1e-6) kept.push_back(extend(kept[m - 2], kept[m - 1], hi));
+}
+
+}  // namespace
+
+Alignment AlignRuns(const TrackRecord& run, const TrackRecord& reference, const AlignmentOptions& o) {
+  if (auto why = o.Validate(); !why.empty()) throw ConfigError("alignment: " + why);
+  if (run.segments.empty() || reference.segments.empty()) throw InputError("alignment: a run without samples");
+  Alignment out;
+  out.channels = SharedChannels(run, reference);
+  out.overlap_m = Overlap(run, reference, o);
+  const double r0 = run.segments.front().start_chainage_m, r1 = run.segments.back().end_chainage_m();
+
+  // The grids of both runs, for the anchor and for the windows; the reference's on a thread of
+  // its own.
+  const std::vector<GridSpec> specs{{o.anchor_grid_m, o.anchor_band_min_m, o.anchor_band_max_m},
+                                    {o.grid_m, o.window_band_min_m, o.window_band_max_m}};
+  const auto launch = o.threads == 1 ? std::launch::deferred : std::launch::async;
+  auto reference_grids = std::async(launch, [&] { return MakeGrids(reference, out.channels, specs, launch); });
+  const auto run_grids = MakeGrids(run, out.channels, specs, launch);
+  const auto ref_grids = reference_grids.get();
+  trace::Mark("align: anchor grids");
+  const Anchor anchor = FindAnchor(run_grids[0], ref_grids[0], r0, o, out);
+  trace::Mark("align: anchored");
+
+  WindowSearch search(run_grids[1], ref_grids[1], WindowCentres(r0, r1, o), o);
+  trace::Mark("align: window grids");
+  const auto& centres = search.centres();
+  const std::size_t start = static_cast<std::size_t>(
+      std::min_element(centres.begin(), centres.end(),
+                       [&](double a, double b) { return std::abs(a - anchor.centre_m) < std::abs(b - anchor.centre_m); }) -
+      centres.begin());
+  // Outward from the anchor in both directions, on two threads.
+  WindowSearch::Counts up, down;
+  auto backward = std::async(launch, [&] { search.Track(start, -1, out.anchor_offset_m, down); });
+  search.Track(start, +1, out.anchor_offset_m, up);
+  backward.get();
+  out.windows_tried += up.tried + down.tried;
+  out.windows_rejected += up.rejected + down.rejected;
+  std::vector<ControlPoint> kept = WithoutOutliers(search.found(), o, out);
   if (kept.empty())
     throw InputError(fmt::format("alignment: no {:g} m window correlates above the threshold {:.2f} (anchor {:.2f} at "
                                  "{:+.1f} m): too different to trust",
-                                 o.window_m, o.min_correlation, anchor_corr, out.anchor_offset_m));
-  // The ends of the run, up to a window beyond the outer control points, follow the slope of
-  // the two outer points (an odometer that reads long keeps doing so to the end).
-  if (kept.size() >= 2) {
-    auto extend = [&](const ControlPoint& a, const ControlPoint& b, double to) {
-      const double slope = (b.offset_m - a.offset_m) / (b.chainage_m - a.chainage_m);
-      return ControlPoint{to, b.offset_m + slope * (to - b.chainage_m), b.correlation};
-    };
-    const double lo = std::max(r0, kept.front().chainage_m - o.window_m);
-    const double hi = std::min(r1, kept.back().chainage_m + o.window_m);
-    if (lo < kept.front().chainage_m - 1e-6) kept.insert(kept.begin(), extend(kept[1], kept[0], lo));
-    const std::size_t m = kept.size();
-    if (hi > kept.back().chainage_m + 1e-6) kept.push_back(extend(kept[m - 2], kept[m - 1], hi));
-  }
+                                 o.window_m, o.min_correlation, anchor.correlation, out.anchor_offset_m));
+  ExtendToTheEnds(kept, r0, r1, o);
   out.correction.points = kept;
   std::vector<double> offs, cors;
   for (const auto& p : kept) {
