@@ -225,8 +225,15 @@ std::string Plot::Render(const std::string& id, const std::string& title, const 
   s += fmt::format("<text x=\"{}\" y=\"16\" class=\"pt\">{}</text>\n", L, Escape(title));
   s += fmt::format("<defs><clipPath id=\"clip-{0}\"><rect x=\"{1}\" y=\"{2}\" width=\"{3}\" height=\"{4}\"/></clipPath></defs>\n",
                    id, L, T, R - L, B - T);
-  const std::string clip = fmt::format("clip-path=\"url(#clip-{})\"", id);
-  // Spans, grid and ticks.
+  s += RenderSpans() + RenderAxes(layout) + RenderRules() + RenderSeries(fmt::format("clip-path=\"url(#clip-{})\"", id)) +
+       RenderLegend(layout);
+  s += "</svg>\n";
+  return s;
+}
+
+std::string Plot::RenderSpans() const {
+  const double L = kLeft, R = width_ - kRight, T = kTop, B = height_ - kBottom;
+  std::string s;
   for (const auto& sp : spans_) {
     const double a = std::max(L, Px(std::max(sp.x0, x0_))), b = std::min(R, Px(std::min(sp.x1, x1_)));
     if (!(b > a)) continue;
@@ -237,6 +244,13 @@ std::string Plot::Render(const std::string& id, const std::string& title, const 
                        SpanLabelCentre(a, b, TextWidth(sp.label, kLabelFont), L, R), T + 10, Escape(sp.label));
     s += "\n";
   }
+  return s;
+}
+
+// The grid and ticks, the frame and the axis labels.
+std::string Plot::RenderAxes(const PlotLayout& layout) const {
+  const double L = kLeft, R = width_ - kRight, T = kTop, B = height_ - kBottom;
+  std::string s;
   const auto& xt = layout.x_ticks;
   const auto yt = y_log_ ? LogTicks(y0_, y1_) : LinearTicks(y0_, y1_, 5);
   for (std::size_t k = 0; k < xt.size(); ++k) {
@@ -259,6 +273,12 @@ std::string Plot::Render(const std::string& id, const std::string& title, const 
   s += fmt::format("<text x=\"{:.1f}\" y=\"{}\" class=\"xl\">{}</text>\n", 0.5 * (L + R), height_ - 8, Escape(x_label_));
   s += fmt::format("<text transform=\"translate(14 {:.1f}) rotate(-90)\" class=\"yl\">{}</text>\n", 0.5 * (T + B),
                    Escape(y_label_));
+  return s;
+}
+
+std::string Plot::RenderRules() const {
+  const double L = kLeft, R = width_ - kRight, T = kTop, B = height_ - kBottom;
+  std::string s;
   for (const auto& r : rules_) {
     const std::string dash = r.dashed ? " stroke-dasharray=\"6 4\"" : "";
     if (r.horizontal) {
@@ -278,7 +298,12 @@ std::string Plot::Render(const std::string& id, const std::string& title, const 
     }
     s += "\n";
   }
-  // Lines.
+  return s;
+}
+
+// The lines (clipped to the frame by `clip`), with their markers.
+std::string Plot::RenderSeries(const std::string& clip) const {
+  std::string s;
   for (const auto& se : series_) {
     std::string d;
     bool pen = false;
@@ -298,23 +323,26 @@ std::string Plot::Render(const std::string& id, const std::string& title, const 
         if (!std::isnan(se.y[i]))
           s += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"3\" fill=\"{}\"/>", Px(se.x[i]), Py(se.y[i]), se.colour);
   }
-  // Legend where Layout put it, on a white card so that lines do not cross it.
-  if (layout.legend.x1 > layout.legend.x0) {
-    const Box& g = layout.legend;
-    s += fmt::format("<rect x=\"{:.0f}\" y=\"{:.0f}\" width=\"{:.0f}\" height=\"{:.0f}\" fill=\"#fff\" fill-opacity=\"0.85\"/>\n",
-                     g.x0, g.y0, g.x1 - g.x0, g.y1 - g.y0);
-    double ly = g.y0 + 12;
-    for (const auto& se : series_) {
-      if (se.label.empty()) continue;
-      const double lx = g.x0 + 4;
-      s += fmt::format("<line x1=\"{:.0f}\" x2=\"{:.0f}\" y1=\"{:.0f}\" y2=\"{:.0f}\" stroke=\"{}\" stroke-width=\"2.5\"{}/>"
-                       "<text x=\"{:.0f}\" y=\"{:.0f}\" class=\"lg\">{}</text>\n",
-                       lx, lx + 18, ly - 4, ly - 4, se.colour, se.dashed ? " stroke-dasharray=\"5 3\"" : "", lx + kSwatch,
-                       ly, Escape(se.label));
-      ly += kLegendLine;
-    }
+  return s;
+}
+
+// The legend where Layout put it, on a white card so that lines do not cross it.
+std::string Plot::RenderLegend(const PlotLayout& layout) const {
+  if (!(layout.legend.x1 > layout.legend.x0)) return "";
+  const Box& g = layout.legend;
+  std::string s = fmt::format(
+      "<rect x=\"{:.0f}\" y=\"{:.0f}\" width=\"{:.0f}\" height=\"{:.0f}\" fill=\"#fff\" fill-opacity=\"0.85\"/>\n", g.x0, g.y0,
+      g.x1 - g.x0, g.y1 - g.y0);
+  double ly = g.y0 + 12;
+  for (const auto& se : series_) {
+    if (se.label.empty()) continue;
+    const double lx = g.x0 + 4;
+    s += fmt::format("<line x1=\"{:.0f}\" x2=\"{:.0f}\" y1=\"{:.0f}\" y2=\"{:.0f}\" stroke=\"{}\" stroke-width=\"2.5\"{}/>"
+                     "<text x=\"{:.0f}\" y=\"{:.0f}\" class=\"lg\">{}</text>\n",
+                     lx, lx + 18, ly - 4, ly - 4, se.colour, se.dashed ? " stroke-dasharray=\"5 3\"" : "", lx + kSwatch,
+                     ly, Escape(se.label));
+    ly += kLegendLine;
   }
-  s += "</svg>\n";
   return s;
 }
 

@@ -84,6 +84,12 @@ class Plot {
  private:
   double Px(double x) const;
   double Py(double y) const;
+  // The parts of Render, in the order they are drawn.
+  std::string RenderSpans() const;
+  std::string RenderAxes(const PlotLayout& layout) const;
+  std::string RenderRules() const;
+  std::string RenderSeries(const std::string& clip) const;
+  std::string RenderLegend(const PlotLayout& layout) const;
   int width_, height_;
   std::string x_label_, y_label_;
   double x0_ = 0, x1_ = 1, y0_ = 0, y1_ = 1;
