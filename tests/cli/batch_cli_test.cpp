@@ -162,7 +162,7 @@ TEST_F(BatchCli, KilledAtAnyStepTheNextBatchFinishesTheWork) {
   std::set<std::string> hashes;
   for (int k = 0; k < 8; ++k) {
     const std::string name = "run" + std::to_string(k) + ".csv";
-    Track(name, 2.0 + 0.3 * k, 10000.0 + 4000 * k, 12001);
+    Track(name, 2.0 + 0.3 * k, 10000.0 + 4000 * k);
     hashes.insert(trackwave::io::Sha256File((dir_ / "inbox" / name).string()));
   }
   const std::string args = "batch" + Dirs() + " --thresholds sample_data/thresholds_paper_table3.csv --jobs 2";

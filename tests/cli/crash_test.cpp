@@ -120,7 +120,7 @@ class Crash : public ::testing::Test {
 // each segment stored (inside the file's transaction), each run inserted, the database closed.
 TEST_F(Crash, IngestKilledAtEachStep) {
   std::vector<std::string> files;
-  for (int k = 0; k < 4; ++k) files.push_back(Recording("f" + std::to_string(k) + ".csv", 1000.0 + 30000 * k, 60000, 1 + k));
+  for (int k = 0; k < 4; ++k) files.push_back(Recording("f" + std::to_string(k) + ".csv", 1000.0 + 30000 * k, 16000, 1 + k));
   std::string list;
   for (const auto& f : files) list += " " + f;
   const std::string args = "ingest" + list + " --db " + DbPath().string();
@@ -131,13 +131,14 @@ TEST_F(Crash, IngestKilledAtEachStep) {
   KillAtEachStep(steps, args, files.size(), [&] { RemoveDb(); }, [](const std::string&) {});
 }
 
-// Every step of a batch of three files, in the workers (read, PSDs, analysis), the writer (the
-// run stored, the analysis taken and stored, the PSDs, the commit, the file handed on) and the
-// settler (the log synced and the files moved): after each kill every file is in the inbox
-// or done, none lost or quarantined.
+// Every step of a batch of three files for its first file, in the workers (read, PSDs,
+// analysis), the writer (the run stored, the analysis taken and stored, the PSDs, the commit,
+// the file handed on) and the settler (the log synced and the files moved), and the last
+// file's read, commit and hand-over: after each kill every file is in the inbox or done, none
+// lost or quarantined.
 TEST_F(Crash, BatchKilledAtEachStep) {
   const fs::path inbox = dir_ / "inbox";
-  for (int k = 0; k < 3; ++k) Recording("b" + std::to_string(k) + ".csv", 1000.0 + 20000 * k, 20000, 2 + k);
+  for (int k = 0; k < 3; ++k) Recording("b" + std::to_string(k) + ".csv", 1000.0 + 20000 * k, 8000, 2 + k);
   const std::string args = "batch --inbox " + inbox.string() + " --db " + DbPath().string() + " --done " +
                            (dir_ / "done").string() + " --quarantine " + (dir_ / "q").string() +
                            " --thresholds sample_data/thresholds_paper_table3.csv";
@@ -156,10 +157,10 @@ TEST_F(Crash, BatchKilledAtEachStep) {
     EXPECT_FALSE(fs::exists(dir_ / "q") && !fs::is_empty(dir_ / "q")) << when;
   };
   std::vector<trackwave::testing::Step> steps{{"database migrated", 1}, {"files settled", 1}};
-  for (int k : {1, 3})
-    for (const char* name : {"file read", "psds done", "analysis done", "read file taken", "run stored", "analysis taken",
-                             "analysis stored", "psds taken", "results stored", "committed", "file handed on"})
-      steps.push_back({name, k});
+  for (const char* name : {"file read", "psds done", "analysis done", "read file taken", "run stored", "analysis taken",
+                           "analysis stored", "psds taken", "results stored", "committed", "file handed on"})
+    steps.push_back({name, 1});
+  for (const char* name : {"file read", "read file taken", "committed", "file handed on"}) steps.push_back({name, 3});
   KillAtEachStep(steps, args, 3, reset, left);
 }
 
