@@ -164,6 +164,21 @@ TEST_F(Crash, BatchKilledAtEachStep) {
   KillAtEachStep(steps, args, 3, reset, left);
 }
 
+// A TRACKWAVE_TEST_STOP_AT that is not STEP:N ends the command at its first step with status
+// 2, naming the variable, before anything is opened; one naming a step the command never
+// reaches changes nothing.
+TEST_F(Crash, AStopAtThatIsNotAStepAndACountIsRefused) {
+  const std::string ingest = "ingest sample_data/line_a_up.csv --db " + DbPath().string();
+  for (const std::string v : {"committed", "committed:0", "committed:2x", ":3"}) {
+    const auto r = RunTrackwave(ingest, dir_, "TRACKWAVE_TEST_STOP_AT='" + v + "' ");
+    EXPECT_EQ(r.status, 2) << v;
+    EXPECT_NE(r.err.find("TRACKWAVE_TEST_STOP_AT=" + v + ": expected STEP:N"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(DbPath())) << v;
+  }
+  const auto r = RunTrackwave(ingest, dir_, "TRACKWAVE_TEST_STOP_AT='no such step:1' ");
+  EXPECT_EQ(r.status, 0) << r.err;
+}
+
 TEST_F(Crash, TwoWritersAtOnceBothSucceedOrOneIsToldTheDatabaseIsLocked) {
   const fs::path db = dir_ / "t.db";
   ASSERT_EQ(RunTrackwave("ingest sample_data/line_a_up.csv --db " + db.string(), dir_).status, 0);  // schema in place
