@@ -1,6 +1,20 @@
-add_library(trackwave_cli STATIC common.cpp cmd_ingest.cpp cmd_batch.cpp cmd_merge.cpp cmd_tune_fft.cpp analysis_options.cpp cmd_signal.cpp cmd_analyze.cpp cmd_vtsdm.cpp cmd_thresholds.cpp vtsdm_options.cpp
-  cmd_align.cpp cmd_trend.cpp cmd_report.cpp cmd_sections.cpp)
-target_link_libraries(trackwave_cli PUBLIC trackwave::app trackwave::params Boost::program_options)
+# SPDX-License-Identifier: GPL-3.0-or-later
+# The presentation layer (present/): CSV, tables, JSON and --format, used by every command.
+add_library(trackwave_cli_present STATIC present/csv.cpp present/numbers.cpp present/table.cpp present/json.cpp
+  present/format.cpp)
+target_include_directories(trackwave_cli_present PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(trackwave_cli_present PUBLIC fmt::fmt nlohmann_json::nlohmann_json Boost::program_options)
+
+# The commands (commands/), the options several share (options/), the presenters of domain
+# results (present/findings, present/simulate ...).
+add_library(trackwave_cli STATIC common.cpp options/analysis.cpp options/model.cpp options/speed.cpp present/findings.cpp
+  commands/align.cpp commands/analyze.cpp commands/batch.cpp commands/findings.cpp commands/ingest.cpp
+  commands/merge.cpp commands/report.cpp commands/runs.cpp commands/sections.cpp commands/signal.cpp
+  commands/trend.cpp commands/tune_fft.cpp
+  commands/modal.cpp commands/response.cpp commands/simulate.cpp commands/thresholds.cpp options/vehicle_track.cpp
+  present/simulate.cpp present/thresholds.cpp)
+target_include_directories(trackwave_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(trackwave_cli PUBLIC trackwave_cli_present trackwave::app trackwave::params Boost::program_options)
 add_executable(trackwave main.cpp)
 target_link_libraries(trackwave PRIVATE trackwave_cli)
 set_target_properties(trackwave PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

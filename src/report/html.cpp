@@ -15,6 +15,7 @@
 #include "trackwave/core/numbers.hpp"
 #include "trackwave/core/date.hpp"
 #include "trackwave/core/units.hpp"
+#include "trackwave/core/version.hpp"
 #include "trackwave/dsp/bandpass.hpp"
 #include "trackwave/dsp/spectra.hpp"
 #include "trackwave/dsp/welch.hpp"
@@ -1157,8 +1158,8 @@ std::string Spectrum(const ReportInput& in) {
                      model.max_wavelength_m);
 }
 
-std::string DocumentFoot(const ReportInput& in) {
-  return "<p class=\"small\">trackwave " + Escape(in.tool_version) +
+std::string DocumentFoot() {
+  return "<p class=\"small\">Made by trackwave " + std::string(Version()) +
          ": long-wavelength track irregularities, method of the reference paper (sensitive wavelength lambda_s = v / f0, "
          "management amplitude per speed, its Table 3 and equations 5-8). Everything in this file is self-contained.</p>\n"
          "<script>" + SortScript() + "</script>\n</body>\n</html>\n";
@@ -1179,7 +1180,7 @@ std::string RenderHtml(const ReportInput& in) {
   h += SectionTables(in);
   h += detail::FindingDetails(in, worst);
   h += detail::Spectrum(in);
-  h += detail::DocumentFoot(in);
+  h += detail::DocumentFoot();
   return h;
 }
 

@@ -63,7 +63,7 @@ std::string FindingDetails(const ReportInput& in, const std::vector<const Report
 /// The longitudinal level's Welch PSD against the reference spectrum, with the bands scored.
 std::string Spectrum(const ReportInput& in);
 
-/// The closing note, the sorting script, </html>.
-std::string DocumentFoot(const ReportInput& in);
+/// The closing note (the trackwave that made the file), the sorting script, </html>.
+std::string DocumentFoot();
 
 }  // namespace trackwave::report::detail

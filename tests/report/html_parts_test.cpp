@@ -10,6 +10,7 @@
 #include "html_parts.hpp"
 #include "report_inputs.hpp"
 #include "trackwave/core/units.hpp"
+#include "trackwave/core/version.hpp"
 
 namespace trackwave::report {
 namespace {
@@ -49,7 +50,8 @@ TEST(ReportParts, TheHeadEscapesTheTitleAndLetsNothingBeLoaded) {
   EXPECT_NE(head.find("<title>trackwave report: line A&lt;B (undated)</title>"), std::string::npos) << head.substr(0, 400);
   EXPECT_NE(head.find("default-src 'none'"), std::string::npos);
   EXPECT_EQ(head.substr(head.size() - 7), "<body>\n");
-  const std::string foot = detail::DocumentFoot(in);
+  const std::string foot = detail::DocumentFoot();
+  EXPECT_NE(foot.find("Made by trackwave " + std::string(Version()) + ":"), std::string::npos);
   EXPECT_NE(foot.find("<script>"), std::string::npos);
   EXPECT_EQ(foot.substr(foot.size() - 16), "</body>\n</html>\n");
 }
