@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # The whole test suite N times (default 10) while `stress --cpu 4` keeps every core busy, to
 # find tests that depend on timing or scheduling. Prints pass or fail per run (with the failed
 # tests) and the total; exit 0 only if every run passed, 1 if one failed, 2 for a bad N.
