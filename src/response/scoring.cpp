@@ -13,6 +13,7 @@
 #include "trackwave/core/units.hpp"
 #include "trackwave/response/comfort.hpp"
 #include "trackwave/response/frf_engine.hpp"
+#include "trackwave/scoring/sections.hpp"
 #include "trackwave/vtsdm/response_model.hpp"
 #include "carbody_band.hpp"
 
@@ -80,112 +81,81 @@ std::string ResponseOptions::Validate() const {
   return newmark.Validate();
 }
 
-ResponseAnalysis ScoreResponse(const TrackRecord& record, const ResponseOptions& options) {
-  if (auto why = options.Validate(); !why.empty()) throw ConfigError("response scoring: " + why);
-  ResponseAnalysis out;
-  const double L = options.sections.section_m;
-  if (record.segments.empty()) return out;
+namespace {
 
-  // Sections on round chainage, as the table scoring.
-  long long first = std::numeric_limits<long long>::max(), last = std::numeric_limits<long long>::min();
-  for (const auto& seg : record.segments) {
-    first = std::min(first, static_cast<long long>(std::floor(seg.start_chainage_m / L)));
-    last = std::max(last, static_cast<long long>(std::floor(seg.end_chainage_m() / L)));
-  }
-  const auto section_total = static_cast<std::size_t>(last - first + 1);
-  auto section_of = [&](double c) { return static_cast<long long>(std::floor(c / L)) - first; };
+// Each section's speed [m/s] rounded to the speed step (NaN: none), and the fastest and slowest.
+struct SectionSpeedsRounded {
+  std::vector<double> speed_ms;
+  double fastest_ms = 0, slowest_ms = std::numeric_limits<double>::infinity();
+};
 
-  // Section speeds: line speeds, fixed speed, or the speed channel's mean; rounded to the step.
-  std::vector<double> speed_sum(section_total, 0.0);
-  std::vector<long long> speed_count(section_total, 0);
-  if (record.Has(Channel::kSpeed))
-    for (const auto& seg : record.segments) {
-      const auto& v = seg.channels.at(Channel::kSpeed);
-      for (std::size_t i = 0; i < v.size(); ++i)
-        if (!std::isnan(v[i])) {
-          const auto k = static_cast<std::size_t>(section_of(seg.ChainageAt(i)));
-          speed_sum[k] += v[i];
-          ++speed_count[k];
-        }
-    }
+SectionSpeedsRounded RoundSectionSpeeds(const TrackRecord& record, const scoring::SectionGrid& grid,
+                                        const ResponseOptions& options) {
   const double step_ms = units::KmhToMs(options.speed_step_kmh);
-  std::vector<double> section_speed(section_total, kNaN);
-  double fastest = 0, slowest = std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k < section_total; ++k) {
-    const double mid = (static_cast<double>(first + static_cast<long long>(k)) + 0.5) * L;
-    std::optional<double> v;
-    if (options.speeds.line_speeds) v = options.speeds.line_speeds->SpeedAt(mid);
-    if (!v && options.speeds.fixed_speed_ms) v = options.speeds.fixed_speed_ms;
-    if (!v && options.speeds.use_speed_channel && speed_count[k] > 0)
-      v = speed_sum[k] / static_cast<double>(speed_count[k]);
-    if (v && *v > 0) section_speed[k] = std::max(step_ms, std::round(*v / step_ms) * step_ms);
-    if (std::isfinite(section_speed[k])) {
-      fastest = std::max(fastest, section_speed[k]);
-      slowest = std::min(slowest, section_speed[k]);
+  SectionSpeedsRounded out;
+  out.speed_ms.assign(grid.size(), kNaN);
+  const auto speeds = scoring::SectionSpeedsOnGrid(record, grid, options.speeds);
+  for (std::size_t k = 0; k < grid.size(); ++k) {
+    const auto& v = speeds[k];
+    if (v && *v > 0) out.speed_ms[k] = std::max(step_ms, std::round(*v / step_ms) * step_ms);
+    if (std::isfinite(out.speed_ms[k])) {
+      out.fastest_ms = std::max(out.fastest_ms, out.speed_ms[k]);
+      out.slowest_ms = std::min(out.slowest_ms, out.speed_ms[k]);
     }
   }
+  return out;
+}
 
-  // Not scored after each lead-in: the carbody's build-up, at the run's fastest section speed.
-  InputOptions input = options.input;
-  const CarbodySettling settling = CarbodySettlingTime(options.vehicle);
-  input.settle_m = settling.time_s * fastest;
-  // The wheel forces' 20 Hz low-pass at the slowest section speed (input.hpp).
-  if (std::isfinite(slowest)) input.wheel_lowpass_speed_ms = slowest;
-  const PreparedInput prepared = PrepareInput(record, input);
-  out.band = prepared.band;
-  out.wheel_band = prepared.wheel_band;
-  out.travel = prepared.travel;
-  out.engine = ToString(options.engine);
-  out.vehicle = options.vehicle_name;
-  out.track = options.flexible_track ? options.track_name : "rigid";
-  out.warnings = prepared.warnings;
-  out.allowable_z_ms2 = options.allowable_z_ms2;
-  out.allowable_y_ms2 = options.allowable_y_ms2;
-  if (options.engine == Engine::kFrf && options.flexible_track)
-    out.warnings.push_back("the frf engine runs on rigid rails: --track applies to the time engine only");
-  out.lead_in_m = prepared.segments.empty() ? input.lead_in_m.value_or(prepared.band.max_wavelength_m)
-                                            : prepared.segments.front().lead_in_m;
-  out.settle_m = input.settle_m;
-  out.settling = settling;
+// The engines' series, per (speed, prepared segment), computed when first needed.
+class SeriesCache {
+ public:
+  SeriesCache(const ResponseOptions& options, const PreparedInput& prepared) : options_(options), prepared_(prepared) {}
 
-  // The engines' series, per (speed, prepared segment), computed when first needed.
-  std::map<double, std::unique_ptr<vtsdm::LinearisedVehicle>> linear;
-  std::map<std::pair<double, std::size_t>, vtsdm::ResponseSeries> series;
-  auto time_options = [&](double v) {
+  vtsdm::SimulationOptions TimeOptions(double v) const {
     vtsdm::SimulationOptions o;
     o.speed_ms = v;
-    o.newmark = options.newmark;
-    o.flexible_track = options.flexible_track;
-    o.track = options.track;
+    o.newmark = options_.newmark;
+    o.flexible_track = options_.flexible_track;
+    o.track = options_.track;
     return o;
-  };
-  auto linear_at = [&](double v) -> const vtsdm::LinearisedVehicle& {
-    auto& p = linear[v];
-    if (!p) p = std::make_unique<vtsdm::LinearisedVehicle>(options.vehicle, v);
+  }
+  const vtsdm::LinearisedVehicle& Linear(double v) {
+    auto& p = linear_[v];
+    if (!p) p = std::make_unique<vtsdm::LinearisedVehicle>(options_.vehicle, v);
     return *p;
-  };
-  FrfTableCache tables;  // one transfer table per speed and FFT size, for all segments
-  auto series_at = [&](double v, std::size_t s) -> const vtsdm::ResponseSeries& {
+  }
+  const vtsdm::ResponseSeries& At(double v, std::size_t s) {
     auto key = std::make_pair(v, s);
-    auto it = series.find(key);
-    if (it != series.end()) return it->second;
-    const auto& ps = prepared.segments[s];
+    auto it = series_.find(key);
+    if (it != series_.end()) return it->second;
+    const auto& ps = prepared_.segments[s];
     vtsdm::ResponseSeries r;
-    if (options.engine == Engine::kTime) {  // nonlinear: a run over each band's input
-      r = vtsdm::SimulateTrackInput(options.vehicle, ps.input, time_options(v));
+    if (options_.engine == Engine::kTime) {  // nonlinear: a run over each band's input
+      r = vtsdm::SimulateTrackInput(options_.vehicle, ps.input, TimeOptions(v));
       if (ps.separate_wheel_input())
-        TakeWheelOutputs(r, vtsdm::SimulateTrackInput(options.vehicle, ps.wheel_input, time_options(v)));
+        TakeWheelOutputs(r, vtsdm::SimulateTrackInput(options_.vehicle, ps.wheel_input, TimeOptions(v)));
     } else {  // linear: both bands in one pass, equal to a run over each to rounding
       r = ps.separate_wheel_input()
-              ? ApplyFrfBands(linear_at(v), ps.input, ps.wheel_input, kFrfBlockSize, kFrfMemoryTolerance, &tables)
-              : ApplyFrf(linear_at(v), ps.input, kFrfBlockSize, kFrfMemoryTolerance, &tables);
+              ? ApplyFrfBands(Linear(v), ps.input, ps.wheel_input, kFrfBlockSize, kFrfMemoryTolerance, &tables_)
+              : ApplyFrf(Linear(v), ps.input, kFrfBlockSize, kFrfMemoryTolerance, &tables_);
     }
     SmoothQOverP(r, ps.input.spacing_m);
-    return series.emplace(key, std::move(r)).first->second;
-  };
+    return series_.emplace(key, std::move(r)).first->second;
+  }
 
-  // Measured carbody acceleration, band-filtered like the geometry, per record segment.
-  std::map<std::pair<std::size_t, Channel>, std::vector<double>> measured;
+ private:
+  const ResponseOptions& options_;
+  const PreparedInput& prepared_;
+  std::map<double, std::unique_ptr<vtsdm::LinearisedVehicle>> linear_;
+  std::map<std::pair<double, std::size_t>, vtsdm::ResponseSeries> series_;
+  FrfTableCache tables_;  // one transfer table per speed and FFT size, for all segments
+};
+
+// Measured carbody acceleration, band-filtered like the geometry, per record segment.
+using MeasuredAcc = std::map<std::pair<std::size_t, Channel>, std::vector<double>>;
+
+MeasuredAcc FilterMeasured(const TrackRecord& record, const PreparedInput& prepared) {
+  MeasuredAcc measured;
   for (const auto& ps : prepared.segments)
     for (Channel c : {Channel::kAccZ, Channel::kAccY}) {
       if (!record.Has(c)) continue;
@@ -193,356 +163,518 @@ ResponseAnalysis ScoreResponse(const TrackRecord& record, const ResponseOptions&
       if (std::all_of(raw.begin(), raw.end(), [](double x) { return std::isnan(x); })) continue;
       measured[{ps.segment_index, c}] = dsp::BandpassZeroPhase(raw, record.segments[ps.segment_index].spacing_m, prepared.band);
     }
+  return measured;
+}
 
-  // One section from the series r of prepared segment s over input samples [k0, k1).
-  auto fill_section = [&](SectionResponse& sr, const PreparedSegment& ps, const vtsdm::ResponseSeries& r,
-                          std::size_t k0, std::size_t k1) {
-    const double h = ps.input.spacing_m;
-    for (int p = 0; p < 3; ++p) {
-      sr.max_acc_z_ms2[p] = 0;
-      // Without alignment there is no lateral input: the lateral outputs are not computed (NaN:
-      // null / empty / "-" / "not measured"), never 0.
-      sr.max_acc_y_ms2[p] = sr.max_acc_y_chainage_m[p] = prepared.has_lateral ? 0 : kNaN;
-      for (std::size_t k = k0; k < k1; ++k) {
-        const double c = ps.ChainageAt(h * static_cast<double>(k));
-        if (std::abs(r.acc_z[p][k]) > sr.max_acc_z_ms2[p]) {
-          sr.max_acc_z_ms2[p] = std::abs(r.acc_z[p][k]);
-          sr.max_acc_z_chainage_m[p] = c;
-        }
-        if (prepared.has_lateral && std::abs(r.acc_y[p][k]) > sr.max_acc_y_ms2[p]) {
-          sr.max_acc_y_ms2[p] = std::abs(r.acc_y[p][k]);
-          sr.max_acc_y_chainage_m[p] = c;
-        }
-      }
+// Where each section lies in the prepared segments: (segment, k0, k1) of the scored windows,
+// plus the samples that fall in the lead-in / lead-out.
+struct Place {
+  std::size_t seg;
+  std::size_t k0, k1;
+};
+struct SectionPlaces {
+  std::vector<std::vector<Place>> places;
+  std::vector<long long> in_lead_in, in_lead_out;
+};
+
+void PlaceSegment(const scoring::SectionGrid& grid, const PreparedSegment& ps, std::size_t s, SectionPlaces& out) {
+  const double h = ps.input.spacing_m;
+  const std::size_t n = ps.input.size();
+  const double len = ps.length_m();
+  long long cur = -1;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double u = h * static_cast<double>(k);
+    const long long sec = grid.OffsetOf(ps.ChainageAt(u));
+    if (sec < 0 || sec >= static_cast<long long>(grid.size())) continue;
+    const auto si = static_cast<std::size_t>(sec);
+    if (u < ps.lead_in_m + ps.settle_m) {
+      ++out.in_lead_in[si];
+      cur = -1;
+      continue;
     }
-    sr.max_unloading_ratio = 0;
-    sr.max_q_over_p = 0;
-    sr.min_wheel_load_n = std::numeric_limits<double>::infinity();
-    sr.max_rail_deflection_m = 0;
-    sr.wheel_lift_s = 0;
+    if (u > len - ps.lead_in_m) {
+      ++out.in_lead_out[si];
+      cur = -1;
+      continue;
+    }
+    auto& places = out.places[si];
+    if (cur != sec || places.empty() || places.back().seg != s || places.back().k1 != k)
+      places.push_back({s, k, k + 1});
+    else
+      places.back().k1 = k + 1;
+    cur = sec;
+  }
+}
+
+SectionPlaces PlaceSections(const scoring::SectionGrid& grid, const PreparedInput& prepared) {
+  SectionPlaces out;
+  out.places.resize(grid.size());
+  out.in_lead_in.assign(grid.size(), 0);
+  out.in_lead_out.assign(grid.size(), 0);
+  for (std::size_t s = 0; s < prepared.segments.size(); ++s) PlaceSegment(grid, prepared.segments[s], s, out);
+  return out;
+}
+
+// The series of a time-engine run over a window [w0, w1) of a segment of n samples, placed
+// back onto the segment's indices (zero outside the window).
+vtsdm::ResponseSeries PlaceWindow(const vtsdm::ResponseSeries& t, std::size_t w0, std::size_t n) {
+  vtsdm::ResponseSeries full;
+  auto place = [&](const std::vector<double>& x) {
+    std::vector<double> y(n, 0.0);
+    std::copy(x.begin(), x.end(), y.begin() + static_cast<long>(w0));
+    return y;
+  };
+  for (int p = 0; p < 3; ++p) {
+    full.acc_z[p] = place(t.acc_z[p]);
+    full.acc_y[p] = place(t.acc_y[p]);
+  }
+  full.unloading_ratio = place(t.unloading_ratio);
+  full.q_over_p = place(t.q_over_p);
+  full.min_wheel_load_n = place(t.min_wheel_load_n);
+  full.rail_deflection_m = place(t.rail_deflection_m);
+  full.wheel_lift_s = place(t.wheel_lift_s);
+  return full;
+}
+
+// The input over [w0, w1), its cut ends tapered over `taper` samples.
+vtsdm::RailInput WindowOf(const vtsdm::RailInput& in, std::size_t w0, std::size_t w1, std::size_t taper) {
+  vtsdm::RailInput win;
+  win.spacing_m = in.spacing_m;
+  auto cut = [&](const std::vector<double>& x) {
+    return x.empty() ? x : std::vector<double>(x.begin() + static_cast<long>(w0), x.begin() + static_cast<long>(w1));
+  };
+  win.left_m = cut(in.left_m);
+  win.right_m = cut(in.right_m);
+  win.lateral_m = cut(in.lateral_m);
+  const std::size_t rise = w0 > 0 ? 1 : 0, fall = w1 < in.size() ? 1 : 0;
+  for (auto* x : {&win.left_m, &win.right_m, &win.lateral_m})
+    if (!x->empty()) TaperWindow(*x, rise, fall, taper);
+  return win;
+}
+
+// Scores the sections of one record, in order, into `out`.
+class SectionScorer {
+ public:
+  SectionScorer(const TrackRecord& record, const ResponseOptions& options, ResponseAnalysis& out);
+  void ScoreAll();
+  void Summarise();
+  void ReportSeries();
+
+ private:
+  void PrepareRun(const SectionSpeedsRounded& speeds);
+  void ScoreSection(std::size_t k);
+  bool Placed(SectionResponse& sr, std::size_t k, const Place*& best);
+  bool Assessable(SectionResponse& sr);
+  bool Measured(SectionResponse& sr, const PreparedSegment& ps, const Place& best);
+  bool ScoreByModel(SectionResponse& sr, const PreparedSegment& ps, const Place& best);
+  bool RescoreInTime(SectionResponse& sr, const PreparedSegment& ps, const Place& best);
+  void UnscoredByModel(SectionResponse& sr, vtsdm::RunStatus status, const std::string& message);
+  void AddFinding(const SectionResponse& sr);
+  void FillSection(SectionResponse& sr, const PreparedSegment& ps, const vtsdm::ResponseSeries& r, std::size_t k0,
+                   std::size_t k1) const;
+  void FillPeaks(SectionResponse& sr, const PreparedSegment& ps, const vtsdm::ResponseSeries& r, std::size_t k0,
+                 std::size_t k1) const;
+  void FillComfort(SectionResponse& sr, const vtsdm::ResponseSeries& r, std::size_t k0, std::size_t k1, double dt) const;
+  void FillMeasured(SectionResponse& sr, const PreparedSegment& ps, const vtsdm::ResponseSeries& r, std::size_t k0,
+                    std::size_t k1) const;
+  void WarnOfWheelLift();
+
+  const TrackRecord& record_;
+  const ResponseOptions& options_;
+  ResponseAnalysis& out_;
+  const scoring::SectionGrid grid_;
+  std::vector<double> section_speed_;  ///< [m/s] rounded to the step, by section offset; NaN: none
+  CarbodySettling settling_;
+  PreparedInput prepared_;
+  SeriesCache series_;
+  MeasuredAcc measured_;
+  SectionPlaces places_;
+  dsp::WavelengthRange content_;
+  std::map<double, long long> speed_use_;  ///< scored sections per speed
+  long long not_assessable_ = 0;
+  std::string not_assessable_reason_;
+  long long linear_outside_ = 0;  ///< frf sections outside_model (a linear wheel lift), of out.outside_model_sections
+};
+
+SectionScorer::SectionScorer(const TrackRecord& record, const ResponseOptions& options, ResponseAnalysis& out)
+    : record_(record),
+      options_(options),
+      out_(out),
+      grid_(scoring::MakeSectionGrid(record, options.sections.section_m)),
+      settling_(CarbodySettlingTime(options.vehicle)),
+      series_(options, prepared_) {
+  const SectionSpeedsRounded speeds = RoundSectionSpeeds(record, grid_, options);
+  section_speed_ = speeds.speed_ms;
+  PrepareRun(speeds);
+  measured_ = FilterMeasured(record, prepared_);
+  places_ = PlaceSections(grid_, prepared_);
+  content_ = LevelEffectiveRange(record, options.sections);
+}
+
+// The model input, and what the analysis says of the run as a whole.
+void SectionScorer::PrepareRun(const SectionSpeedsRounded& speeds) {
+  // Not scored after each lead-in: the carbody's build-up, at the run's fastest section speed.
+  InputOptions input = options_.input;
+  input.settle_m = settling_.time_s * speeds.fastest_ms;
+  // The wheel forces' 20 Hz low-pass at the slowest section speed (input.hpp).
+  if (std::isfinite(speeds.slowest_ms)) input.wheel_lowpass_speed_ms = speeds.slowest_ms;
+  prepared_ = PrepareInput(record_, input);
+  out_.band = prepared_.band;
+  out_.wheel_band = prepared_.wheel_band;
+  out_.travel = prepared_.travel;
+  out_.engine = ToString(options_.engine);
+  out_.vehicle = options_.vehicle_name;
+  out_.track = options_.flexible_track ? options_.track_name : "rigid";
+  out_.warnings = prepared_.warnings;
+  out_.allowable_z_ms2 = options_.allowable_z_ms2;
+  out_.allowable_y_ms2 = options_.allowable_y_ms2;
+  if (options_.engine == Engine::kFrf && options_.flexible_track)
+    out_.warnings.push_back("the frf engine runs on rigid rails: --track applies to the time engine only");
+  out_.lead_in_m = prepared_.segments.empty() ? input.lead_in_m.value_or(prepared_.band.max_wavelength_m)
+                                              : prepared_.segments.front().lead_in_m;
+  out_.settle_m = input.settle_m;
+  out_.settling = settling_;
+}
+
+// Peak accelerations at the three carbody points and the wheel-rail extremes over [k0, k1).
+void SectionScorer::FillPeaks(SectionResponse& sr, const PreparedSegment& ps, const vtsdm::ResponseSeries& r,
+                              std::size_t k0, std::size_t k1) const {
+  const double h = ps.input.spacing_m;
+  const bool lateral = prepared_.has_lateral;
+  for (int p = 0; p < 3; ++p) {
+    sr.max_acc_z_ms2[p] = 0;
+    // Without alignment there is no lateral input: the lateral outputs are not computed (NaN:
+    // null / empty / "-" / "not measured"), never 0.
+    sr.max_acc_y_ms2[p] = sr.max_acc_y_chainage_m[p] = lateral ? 0 : kNaN;
     for (std::size_t k = k0; k < k1; ++k) {
-      sr.wheel_lift_s += r.wheel_lift_s[k];
-      sr.max_unloading_ratio = std::max(sr.max_unloading_ratio, r.unloading_ratio[k]);
-      sr.max_q_over_p = std::max(sr.max_q_over_p, r.q_over_p[k]);
-      sr.min_wheel_load_n = std::min(sr.min_wheel_load_n, r.min_wheel_load_n[k]);
-      sr.max_rail_deflection_m = std::max(sr.max_rail_deflection_m, r.rail_deflection_m[k]);
-    }
-    // Q/P needs a lateral force from a lateral input: none without alignment.
-    if (!prepared.has_lateral) sr.max_q_over_p = kNaN;
-    const double dt = h / sr.speed_ms;
-    const std::vector<double> z(r.acc_z[0].begin() + static_cast<long>(k0), r.acc_z[0].begin() + static_cast<long>(k1));
-    sr.sperling_wz_z = SperlingIndex(z, dt, ComfortAxis::kVertical);
-    sr.wb_rms_z_ms2 = WeightedRms(z, dt, ComfortAxis::kVertical);
-    if (prepared.has_lateral) {
-      const std::vector<double> y(r.acc_y[0].begin() + static_cast<long>(k0), r.acc_y[0].begin() + static_cast<long>(k1));
-      sr.sperling_wz_y = SperlingIndex(y, dt, ComfortAxis::kLateral);
-      sr.wd_rms_y_ms2 = WeightedRms(y, dt, ComfortAxis::kLateral);
-    } else {
-      sr.sperling_wz_y = sr.wd_rms_y_ms2 = kNaN;
-    }
-    {
-      std::vector<double> y;
-      if (prepared.has_lateral)
-        y.assign(r.acc_y[0].begin() + static_cast<long>(k0), r.acc_y[0].begin() + static_cast<long>(k1));
-      const MeanComfort mc = MeanComfortIndex(z, y, dt);
-      sr.n_mv = mc.n_mv;
-      sr.a_zp95_ms2 = mc.a_zp95_ms2;
-      sr.a_yp95_ms2 = mc.a_yp95_ms2;
-      sr.n_mv_reason = mc.reason;
-    }
-    // Measured beside predicted (recording frame: lateral sign by the travel direction).
-    const std::size_t n = ps.input.size();
-    for (Channel c : {Channel::kAccZ, Channel::kAccY}) {
-      auto it = measured.find({ps.segment_index, c});
-      if (it == measured.end()) continue;
-      std::vector<double> meas, pred;
-      for (std::size_t k = k0; k < k1; ++k) {
-        const std::size_t i = ps.direction > 0 ? k : n - 1 - k;
-        if (std::isnan(it->second[i])) continue;
-        meas.push_back(it->second[i]);
-        pred.push_back(c == Channel::kAccZ ? r.acc_z[0][k] : ps.direction * r.acc_y[0][k]);
+      const double c = ps.ChainageAt(h * static_cast<double>(k));
+      if (std::abs(r.acc_z[p][k]) > sr.max_acc_z_ms2[p]) {
+        sr.max_acc_z_ms2[p] = std::abs(r.acc_z[p][k]);
+        sr.max_acc_z_chainage_m[p] = c;
       }
-      if (meas.empty()) continue;
-      double mx = 0;
-      for (double m : meas) mx = std::max(mx, std::abs(m));
-      (c == Channel::kAccZ ? sr.measured_max_acc_z_ms2 : sr.measured_max_acc_y_ms2) = mx;
-      (c == Channel::kAccZ ? sr.measured_corr_z : sr.measured_corr_y) = Correlation(meas, pred);
+      if (lateral && std::abs(r.acc_y[p][k]) > sr.max_acc_y_ms2[p]) {
+        sr.max_acc_y_ms2[p] = std::abs(r.acc_y[p][k]);
+        sr.max_acc_y_chainage_m[p] = c;
+      }
     }
-    sr.ratio_z = sr.max_acc_z_ms2[0] / options.allowable_z_ms2;
-    sr.ratio_y = sr.max_acc_y_ms2[0] / options.allowable_y_ms2;  // NaN without a lateral input
-    sr.severity = Severity(prepared.has_lateral ? std::max(sr.ratio_z, sr.ratio_y) : sr.ratio_z, options.sections);
-  };
+  }
+  sr.max_unloading_ratio = 0;
+  sr.max_q_over_p = 0;
+  sr.min_wheel_load_n = std::numeric_limits<double>::infinity();
+  sr.max_rail_deflection_m = 0;
+  sr.wheel_lift_s = 0;
+  for (std::size_t k = k0; k < k1; ++k) {
+    sr.wheel_lift_s += r.wheel_lift_s[k];
+    sr.max_unloading_ratio = std::max(sr.max_unloading_ratio, r.unloading_ratio[k]);
+    sr.max_q_over_p = std::max(sr.max_q_over_p, r.q_over_p[k]);
+    sr.min_wheel_load_n = std::min(sr.min_wheel_load_n, r.min_wheel_load_n[k]);
+    sr.max_rail_deflection_m = std::max(sr.max_rail_deflection_m, r.rail_deflection_m[k]);
+  }
+  // Q/P needs a lateral force from a lateral input: none without alignment.
+  if (!lateral) sr.max_q_over_p = kNaN;
+}
 
-  // Where each section lies in the prepared segments: (segment, k0, k1) of the scored window,
-  // plus the samples that fall in the lead-in / lead-out.
-  struct Place {
-    std::size_t seg;
-    std::size_t k0, k1;
-  };
-  std::vector<std::vector<Place>> places(section_total);
-  std::vector<long long> in_lead_in(section_total, 0), in_lead_out(section_total, 0);
-  for (std::size_t s = 0; s < prepared.segments.size(); ++s) {
-    const auto& ps = prepared.segments[s];
-    const double h = ps.input.spacing_m;
-    const std::size_t n = ps.input.size();
-    const double len = ps.length_m();
-    long long cur = -1;
-    for (std::size_t k = 0; k < n; ++k) {
-      const double u = h * static_cast<double>(k);
-      const long long sec = section_of(ps.ChainageAt(u));
-      if (sec < 0 || sec >= static_cast<long long>(section_total)) continue;
-      const auto si = static_cast<std::size_t>(sec);
-      if (u < ps.lead_in_m + ps.settle_m) {
-        ++in_lead_in[si];
-        cur = -1;
-        continue;
-      }
-      if (u > len - ps.lead_in_m) {
-        ++in_lead_out[si];
-        cur = -1;
-        continue;
-      }
-      if (cur != sec || places[si].empty() || places[si].back().seg != s || places[si].back().k1 != k)
-        places[si].push_back({s, k, k + 1});
-      else
-        places[si].back().k1 = k + 1;
-      cur = sec;
-    }
+// Sperling, weighted r.m.s. and the mean comfort index at the carbody centre over [k0, k1).
+void SectionScorer::FillComfort(SectionResponse& sr, const vtsdm::ResponseSeries& r, std::size_t k0, std::size_t k1,
+                                double dt) const {
+  const std::vector<double> z(r.acc_z[0].begin() + static_cast<long>(k0), r.acc_z[0].begin() + static_cast<long>(k1));
+  sr.sperling_wz_z = SperlingIndex(z, dt, ComfortAxis::kVertical);
+  sr.wb_rms_z_ms2 = WeightedRms(z, dt, ComfortAxis::kVertical);
+  std::vector<double> y;
+  if (prepared_.has_lateral) {
+    y.assign(r.acc_y[0].begin() + static_cast<long>(k0), r.acc_y[0].begin() + static_cast<long>(k1));
+    sr.sperling_wz_y = SperlingIndex(y, dt, ComfortAxis::kLateral);
+    sr.wd_rms_y_ms2 = WeightedRms(y, dt, ComfortAxis::kLateral);
+  } else {
+    sr.sperling_wz_y = sr.wd_rms_y_ms2 = kNaN;
   }
+  const MeanComfort mc = MeanComfortIndex(z, y, dt);
+  sr.n_mv = mc.n_mv;
+  sr.a_zp95_ms2 = mc.a_zp95_ms2;
+  sr.a_yp95_ms2 = mc.a_yp95_ms2;
+  sr.n_mv_reason = mc.reason;
+}
 
-  // A section whose time-engine run failed: "outside_model" (a wheelset beyond the flange
-  // clearance or a non-finite state, docs/model.md "Range of validity") or "not_converged"
-  // (Newton), counted apart; the run's message is the reason.
-  auto unscored_by_model = [&](SectionResponse& sr, vtsdm::RunStatus status, const std::string& message) {
-    const bool outside = status == vtsdm::RunStatus::kOutsideModel;
-    sr.status = outside ? SectionStatus::kOutsideModel : SectionStatus::kNotConverged;
-    sr.reason = "time engine: " + message;
-    ++(outside ? out.outside_model_sections : out.not_converged_sections);
-    out.sections.push_back(sr);
-  };
-  std::map<double, long long> speed_use;
-  const dsp::WavelengthRange content = LevelEffectiveRange(record, options.sections);
-  long long not_assessable = 0;
-  std::string not_assessable_reason;
-  long long linear_outside = 0;  // frf sections outside_model (a linear wheel lift), of out.outside_model_sections
-  const double h0 = record.segments.front().spacing_m;
-  const double expected = L / h0;
-  for (std::size_t k = 0; k < section_total; ++k) {
-    SectionResponse sr;
-    sr.section_start_m = static_cast<double>(first + static_cast<long long>(k)) * L;
-    sr.section_end_m = sr.section_start_m + L;
-    sr.speed_ms = section_speed[k];
-    sr.engine = options.engine == Engine::kTime ? "time" : "frf";
-    // The longest contiguous window of the section.
-    const Place* best = nullptr;
-    long long scored_samples = 0;
-    for (const auto& p : places[k]) {
-      scored_samples += static_cast<long long>(p.k1 - p.k0);
-      if (!best || p.k1 - p.k0 > best->k1 - best->k0) best = &p;
+// Measured beside predicted (recording frame: lateral sign by the travel direction).
+void SectionScorer::FillMeasured(SectionResponse& sr, const PreparedSegment& ps, const vtsdm::ResponseSeries& r,
+                                 std::size_t k0, std::size_t k1) const {
+  const std::size_t n = ps.input.size();
+  for (Channel c : {Channel::kAccZ, Channel::kAccY}) {
+    auto it = measured_.find({ps.segment_index, c});
+    if (it == measured_.end()) continue;
+    std::vector<double> meas, pred;
+    for (std::size_t k = k0; k < k1; ++k) {
+      const std::size_t i = ps.direction > 0 ? k : n - 1 - k;
+      if (std::isnan(it->second[i])) continue;
+      meas.push_back(it->second[i]);
+      pred.push_back(c == Channel::kAccZ ? r.acc_z[0][k] : ps.direction * r.acc_y[0][k]);
     }
-    sr.valid_fraction = std::min(1.0, static_cast<double>(scored_samples) / expected);
-    if (sr.valid_fraction < options.sections.min_valid_fraction || !best) {
-      if (in_lead_in[k] > 0 || in_lead_out[k] > 0) {
-        sr.status = in_lead_in[k] >= in_lead_out[k] ? SectionStatus::kLeadIn : SectionStatus::kLeadOut;
-        sr.reason = fmt::format(
-            "{:.0f} % of the section lies in the {} ({}), {:.0f} % outside it (at least {:.0f} % needed)",
-            100.0 * static_cast<double>(std::max(in_lead_in[k], in_lead_out[k])) / expected,
-            sr.status == SectionStatus::kLeadIn ? "lead-in" : "lead-out",
-            sr.status == SectionStatus::kLeadIn
-                ? fmt::format("{:g} m taper and {:.0f} m for the {} ({:.2f} Hz, damping {:.3f}) to build up", out.lead_in_m,
-                              out.settle_m, settling.mode, settling.frequency_hz, settling.damping_ratio)
-                : fmt::format("{:g} m taper", out.lead_in_m),
-            100 * sr.valid_fraction, 100 * options.sections.min_valid_fraction);
-      } else {
-        sr.status = SectionStatus::kNoData;
-        sr.reason = "no model input in this section (gap, short segment or outside the run)";
-      }
-      out.sections.push_back(sr);
-      continue;
-    }
-    if (std::isnan(sr.speed_ms)) {
-      sr.status = SectionStatus::kNoSpeed;
-      sr.reason = "no speed: give --line-speeds, --line-speed-kmh or a run with a speed channel";
-      out.sections.push_back(sr);
-      continue;
-    }
-    if (auto why = CarbodyBeyondContent(sr.speed_ms, settling.frequency_hz, settling.mode, content); !why.empty()) {
-      sr.status = SectionStatus::kNotAssessable;
-      sr.reason = why;
-      ++not_assessable;
-      if (not_assessable_reason.empty()) not_assessable_reason = scoring::NotAssessableReason(content);
-      out.sections.push_back(sr);
-      continue;
-    }
-    const auto& ps = prepared.segments[best->seg];
-    const auto& r = series_at(sr.speed_ms, best->seg);
-    sr.window_start_m = ps.ChainageAt(ps.input.spacing_m * static_cast<double>(best->k0));
-    sr.window_end_m = ps.ChainageAt(ps.input.spacing_m * static_cast<double>(best->k1 - 1));
-    if (sr.window_start_m > sr.window_end_m) std::swap(sr.window_start_m, sr.window_end_m);
-    for (std::size_t i = best->k0; i < best->k1; ++i) sr.bridged_samples += ps.bridged[i];
-    // A dropout: the model ran over the straight line that bridges it, not over measured track,
-    // so its response there says nothing about the track (both rails' level missing over a
-    // defect read as 0.07 m/s^2, "ok"). The same minimum as the geometry statistics.
-    const double measured = 1.0 - static_cast<double>(sr.bridged_samples) / static_cast<double>(best->k1 - best->k0);
-    if (measured < options.sections.min_valid_fraction) {
-      sr.status = SectionStatus::kNoData;
-      sr.reason = fmt::format("{} of the {} model input samples of the section are bridged over missing geometry: "
-                              "{:.0f} % measured, at least {:.0f} % needed",
-                              sr.bridged_samples, best->k1 - best->k0, 100 * measured,
-                              100 * options.sections.min_valid_fraction);
-      out.sections.push_back(sr);
-      continue;
-    }
-    if (!vtsdm::Usable(r.status)) {
-      unscored_by_model(sr, r.status, r.message);
-      continue;
-    }
-    sr.status = SectionStatus::kScored;
-    fill_section(sr, ps, r, best->k0, best->k1);
-    ++speed_use[sr.speed_ms];
-    // A linear wheel load at or below 0 (unloading >= 1): the wheel would lift, contact is lost
-    // and the linear model (contact always closed) does not hold there: its wheel loads, Q/P and
-    // the carbody response that goes with them are not results about the track (a 500 mm spike
-    // gave unloading 81 and a wheel load of -5541 kN, and the section read ok).
-    const bool linear_lift = options.engine != Engine::kTime && sr.max_unloading_ratio >= 1.0;
-    // auto: the time engine (loss of contact modelled) for the sections at or above the watch
-    // level and for those where the linear model lifts a wheel.
-    if (options.engine == Engine::kFrf && linear_lift) {
-      sr.status = SectionStatus::kOutsideModel;
-      sr.reason = fmt::format(
-          "frf engine: the linear wheel load reaches {:.0f} kN (unloading {:.2f} >= 1): the wheel would lift, contact "
-          "is lost and the linear model does not hold (docs/model.md \"Range of validity\"); score it with --engine "
-          "time or auto",
-          1e-3 * sr.min_wheel_load_n, sr.max_unloading_ratio);
-      ++out.outside_model_sections;
-      ++linear_outside;
-      out.sections.push_back(sr);
-      continue;
-    }
-    if (options.engine == Engine::kAuto && (sr.severity > 0 || linear_lift)) {
-      const double h = ps.input.spacing_m;
-      const auto& lv = linear_at(sr.speed_ms);
-      const double settle = std::max(ps.lead_in_m, lv.MemoryS(1e-3) * sr.speed_ms);  // start transient below 1e-3
-      const auto margin = static_cast<std::size_t>(std::ceil((ps.lead_in_m + settle) / h));
-      const std::size_t w0 = best->k0 > margin ? best->k0 - margin : 0;
-      const std::size_t w1 = std::min(ps.input.size(), best->k1 + margin);
-      auto window_of = [&](const vtsdm::RailInput& in) {
-        vtsdm::RailInput win;
-        win.spacing_m = h;
-        auto cut = [&](const std::vector<double>& x) {
-          return x.empty() ? x : std::vector<double>(x.begin() + static_cast<long>(w0), x.begin() + static_cast<long>(w1));
-        };
-        win.left_m = cut(in.left_m);
-        win.right_m = cut(in.right_m);
-        win.lateral_m = cut(in.lateral_m);
-        const auto taper = static_cast<std::size_t>(std::ceil(ps.lead_in_m / h));
-        const std::size_t rise = w0 > 0 ? 1 : 0, fall = w1 < ps.input.size() ? 1 : 0;
-        for (auto* x : {&win.left_m, &win.right_m, &win.lateral_m})
-          if (!x->empty()) TaperWindow(*x, rise, fall, taper);
-        return win;
-      };
-      auto t = vtsdm::SimulateTrackInput(options.vehicle, window_of(ps.input), time_options(sr.speed_ms));
-      if (ps.separate_wheel_input())
-        TakeWheelOutputs(t, vtsdm::SimulateTrackInput(options.vehicle, window_of(ps.wheel_input), time_options(sr.speed_ms)));
-      SmoothQOverP(t, ps.input.spacing_m);
-      sr.frf_max_acc_z_ms2 = sr.max_acc_z_ms2[0];
-      sr.engine = "time";
-      if (!vtsdm::Usable(t.status)) {
-        unscored_by_model(sr, t.status, t.message);
-        continue;
-      }
-      // Shift the window's series back onto the segment's indices.
-      vtsdm::ResponseSeries full;
-      auto place = [&](const std::vector<double>& x) {
-        std::vector<double> y(ps.input.size(), 0.0);
-        std::copy(x.begin(), x.end(), y.begin() + static_cast<long>(w0));
-        return y;
-      };
-      for (int p = 0; p < 3; ++p) {
-        full.acc_z[p] = place(t.acc_z[p]);
-        full.acc_y[p] = place(t.acc_y[p]);
-      }
-      full.unloading_ratio = place(t.unloading_ratio);
-      full.q_over_p = place(t.q_over_p);
-      full.min_wheel_load_n = place(t.min_wheel_load_n);
-      full.rail_deflection_m = place(t.rail_deflection_m);
-      full.wheel_lift_s = place(t.wheel_lift_s);
-      fill_section(sr, ps, full, best->k0, best->k1);
-    }
-    if (sr.severity > 0) {
-      const std::string band = prepared.band.Label();
-      const bool lateral_worse = sr.ratio_y > sr.ratio_z;
-      const double value = lateral_worse ? sr.max_acc_y_ms2[0] : sr.max_acc_z_ms2[0];
-      const double limit = lateral_worse ? options.allowable_y_ms2 : options.allowable_z_ms2;
-      const double at = lateral_worse ? sr.max_acc_y_chainage_m[0] : sr.max_acc_z_chainage_m[0];
-      out.findings.push_back(
-          {"response", lateral_worse ? Channel::kAccY : Channel::kAccZ, band, sr.section_start_m, sr.section_end_m, at,
-           value, limit, std::max(sr.ratio_z, sr.ratio_y), sr.severity, sr.speed_ms, kNaN,
-           // Three significant digits: 0.0512 against 0.0500, not 0.05 against 0.05 with ratio 1.07.
-           fmt::format("predicted carbody {} acceleration {:#.3g} m/s^2 at {:.1f} m vs allowable {:#.3g} m/s^2 ({}, {:.0f} "
-                       "km/h, {} engine, {} band)",
-                       lateral_worse ? "lateral" : "vertical", value, at, limit, options.vehicle_name,
-                       units::MsToKmh(sr.speed_ms), sr.engine, band)});
-    }
-    out.sections.push_back(sr);
+    if (meas.empty()) continue;
+    double mx = 0;
+    for (double m : meas) mx = std::max(mx, std::abs(m));
+    (c == Channel::kAccZ ? sr.measured_max_acc_z_ms2 : sr.measured_max_acc_y_ms2) = mx;
+    (c == Channel::kAccZ ? sr.measured_corr_z : sr.measured_corr_y) = Correlation(meas, pred);
   }
-  {
-    // Wheel lift is reported, not hidden in a Q/P of P = 0 (docs/model.md "Wheel lift").
-    long long lifted = 0;
-    const SectionResponse* longest = nullptr;
-    for (const auto& s : out.sections)
-      if (s.status == SectionStatus::kScored && s.wheel_lift_s > 0) {
-        ++lifted;
-        if (!longest || s.wheel_lift_s > longest->wheel_lift_s) longest = &s;
-      }
-    if (longest)
-      out.warnings.push_back(fmt::format(
-          "wheel lift (a wheel load of 0) in {} scored section{}: longest {:.1f} ms at {:.0f}-{:.0f} m ({} engine); Q/P "
-          "there is over the wheels in contact and overstated near lift (linear creep, not limited by friction) "
-          "(docs/model.md \"Wheel lift\")",
-          lifted, lifted == 1 ? "" : "s", 1e3 * longest->wheel_lift_s, longest->section_start_m, longest->section_end_m,
-          longest->engine));
+}
+
+// One section from the series r of prepared segment ps over input samples [k0, k1).
+void SectionScorer::FillSection(SectionResponse& sr, const PreparedSegment& ps, const vtsdm::ResponseSeries& r,
+                                std::size_t k0, std::size_t k1) const {
+  FillPeaks(sr, ps, r, k0, k1);
+  FillComfort(sr, r, k0, k1, ps.input.spacing_m / sr.speed_ms);
+  FillMeasured(sr, ps, r, k0, k1);
+  sr.ratio_z = sr.max_acc_z_ms2[0] / options_.allowable_z_ms2;
+  sr.ratio_y = sr.max_acc_y_ms2[0] / options_.allowable_y_ms2;  // NaN without a lateral input
+  sr.severity = Severity(prepared_.has_lateral ? std::max(sr.ratio_z, sr.ratio_y) : sr.ratio_z, options_.sections);
+}
+
+// A section whose time-engine run failed: "outside_model" (a wheelset beyond the flange
+// clearance or a non-finite state, docs/model.md "Range of validity") or "not_converged"
+// (Newton), counted apart; the run's message is the reason.
+void SectionScorer::UnscoredByModel(SectionResponse& sr, vtsdm::RunStatus status, const std::string& message) {
+  const bool outside = status == vtsdm::RunStatus::kOutsideModel;
+  sr.status = outside ? SectionStatus::kOutsideModel : SectionStatus::kNotConverged;
+  sr.reason = "time engine: " + message;
+  ++(outside ? out_.outside_model_sections : out_.not_converged_sections);
+  out_.sections.push_back(sr);
+}
+
+// The section's longest contiguous window and its valid fraction; false (stored as lead_in,
+// lead_out or no_data) when too little of the section lies in scored windows.
+bool SectionScorer::Placed(SectionResponse& sr, std::size_t k, const Place*& best) {
+  const double expected = grid_.section_m / record_.segments.front().spacing_m;
+  long long scored_samples = 0;
+  for (const auto& p : places_.places[k]) {
+    scored_samples += static_cast<long long>(p.k1 - p.k0);
+    if (!best || p.k1 - p.k0 > best->k1 - best->k0) best = &p;
   }
-  if (not_assessable > 0)
-    out.warnings.push_back(fmt::format("{} sections: {} not assessable for the carbody response (not ok, not findings): "
-                                       "{}; --assume-band MIN:MAX overrides the estimate",
-                                       section_total, not_assessable, not_assessable_reason));
-  if (out.outside_model_sections > linear_outside)
-    out.warnings.push_back(fmt::format(
+  sr.valid_fraction = std::min(1.0, static_cast<double>(scored_samples) / expected);
+  if (sr.valid_fraction >= options_.sections.min_valid_fraction && best) return true;
+  const long long lead_in = places_.in_lead_in[k], lead_out = places_.in_lead_out[k];
+  if (lead_in > 0 || lead_out > 0) {
+    sr.status = lead_in >= lead_out ? SectionStatus::kLeadIn : SectionStatus::kLeadOut;
+    sr.reason = fmt::format(
+        "{:.0f} % of the section lies in the {} ({}), {:.0f} % outside it (at least {:.0f} % needed)",
+        100.0 * static_cast<double>(std::max(lead_in, lead_out)) / expected,
+        sr.status == SectionStatus::kLeadIn ? "lead-in" : "lead-out",
+        sr.status == SectionStatus::kLeadIn
+            ? fmt::format("{:g} m taper and {:.0f} m for the {} ({:.2f} Hz, damping {:.3f}) to build up", out_.lead_in_m,
+                          out_.settle_m, settling_.mode, settling_.frequency_hz, settling_.damping_ratio)
+            : fmt::format("{:g} m taper", out_.lead_in_m),
+        100 * sr.valid_fraction, 100 * options_.sections.min_valid_fraction);
+  } else {
+    sr.status = SectionStatus::kNoData;
+    sr.reason = "no model input in this section (gap, short segment or outside the run)";
+  }
+  out_.sections.push_back(sr);
+  return false;
+}
+
+// False (stored as no_speed or not_assessable) for a section without a speed or whose
+// carbody resonance lies beyond what the run contains.
+bool SectionScorer::Assessable(SectionResponse& sr) {
+  if (std::isnan(sr.speed_ms)) {
+    sr.status = SectionStatus::kNoSpeed;
+    sr.reason = "no speed: give --line-speeds, --line-speed-kmh or a run with a speed channel";
+    out_.sections.push_back(sr);
+    return false;
+  }
+  auto why = CarbodyBeyondContent(sr.speed_ms, settling_.frequency_hz, settling_.mode, content_);
+  if (why.empty()) return true;
+  sr.status = SectionStatus::kNotAssessable;
+  sr.reason = why;
+  ++not_assessable_;
+  if (not_assessable_reason_.empty()) not_assessable_reason_ = scoring::NotAssessableReason(content_);
+  out_.sections.push_back(sr);
+  return false;
+}
+
+// The window's chainage and bridged samples; false (stored as no_data) when too much of it is
+// bridged. A dropout: the model ran over the straight line that bridges it, not over measured
+// track, so its response there says nothing about the track (both rails' level missing over a
+// defect read as 0.07 m/s^2, "ok"). The same minimum as the geometry statistics.
+bool SectionScorer::Measured(SectionResponse& sr, const PreparedSegment& ps, const Place& best) {
+  sr.window_start_m = ps.ChainageAt(ps.input.spacing_m * static_cast<double>(best.k0));
+  sr.window_end_m = ps.ChainageAt(ps.input.spacing_m * static_cast<double>(best.k1 - 1));
+  if (sr.window_start_m > sr.window_end_m) std::swap(sr.window_start_m, sr.window_end_m);
+  for (std::size_t i = best.k0; i < best.k1; ++i) sr.bridged_samples += ps.bridged[i];
+  const double measured = 1.0 - static_cast<double>(sr.bridged_samples) / static_cast<double>(best.k1 - best.k0);
+  if (measured >= options_.sections.min_valid_fraction) return true;
+  sr.status = SectionStatus::kNoData;
+  sr.reason = fmt::format("{} of the {} model input samples of the section are bridged over missing geometry: "
+                          "{:.0f} % measured, at least {:.0f} % needed",
+                          sr.bridged_samples, best.k1 - best.k0, 100 * measured, 100 * options_.sections.min_valid_fraction);
+  out_.sections.push_back(sr);
+  return false;
+}
+
+// auto: the section again with the time engine over a window around it (loss of contact
+// modelled); false (stored as outside_model or not_converged) when that run failed.
+bool SectionScorer::RescoreInTime(SectionResponse& sr, const PreparedSegment& ps, const Place& best) {
+  const double h = ps.input.spacing_m;
+  const auto& lv = series_.Linear(sr.speed_ms);
+  const double settle = std::max(ps.lead_in_m, lv.MemoryS(1e-3) * sr.speed_ms);  // start transient below 1e-3
+  const auto margin = static_cast<std::size_t>(std::ceil((ps.lead_in_m + settle) / h));
+  const std::size_t w0 = best.k0 > margin ? best.k0 - margin : 0;
+  const std::size_t w1 = std::min(ps.input.size(), best.k1 + margin);
+  const auto taper = static_cast<std::size_t>(std::ceil(ps.lead_in_m / h));
+  const auto time_options = series_.TimeOptions(sr.speed_ms);
+  auto t = vtsdm::SimulateTrackInput(options_.vehicle, WindowOf(ps.input, w0, w1, taper), time_options);
+  if (ps.separate_wheel_input())
+    TakeWheelOutputs(t, vtsdm::SimulateTrackInput(options_.vehicle, WindowOf(ps.wheel_input, w0, w1, taper), time_options));
+  SmoothQOverP(t, ps.input.spacing_m);
+  sr.frf_max_acc_z_ms2 = sr.max_acc_z_ms2[0];
+  sr.engine = "time";
+  if (!vtsdm::Usable(t.status)) {
+    UnscoredByModel(sr, t.status, t.message);
+    return false;
+  }
+  FillSection(sr, ps, PlaceWindow(t, w0, ps.input.size()), best.k0, best.k1);
+  return true;
+}
+
+// The engine's series over the section; false when the section is stored unscored (the run
+// failed, or the linear model lifts a wheel).
+bool SectionScorer::ScoreByModel(SectionResponse& sr, const PreparedSegment& ps, const Place& best) {
+  const auto& r = series_.At(sr.speed_ms, best.seg);
+  if (!vtsdm::Usable(r.status)) {
+    UnscoredByModel(sr, r.status, r.message);
+    return false;
+  }
+  sr.status = SectionStatus::kScored;
+  FillSection(sr, ps, r, best.k0, best.k1);
+  ++speed_use_[sr.speed_ms];
+  // A linear wheel load at or below 0 (unloading >= 1): the wheel would lift, contact is lost
+  // and the linear model (contact always closed) does not hold there: its wheel loads, Q/P and
+  // the carbody response that goes with them are not results about the track (a 500 mm spike
+  // gave unloading 81 and a wheel load of -5541 kN, and the section read ok).
+  const bool linear_lift = options_.engine != Engine::kTime && sr.max_unloading_ratio >= 1.0;
+  if (options_.engine == Engine::kFrf && linear_lift) {
+    sr.status = SectionStatus::kOutsideModel;
+    sr.reason = fmt::format(
+        "frf engine: the linear wheel load reaches {:.0f} kN (unloading {:.2f} >= 1): the wheel would lift, contact "
+        "is lost and the linear model does not hold (docs/model.md \"Range of validity\"); score it with --engine "
+        "time or auto",
+        1e-3 * sr.min_wheel_load_n, sr.max_unloading_ratio);
+    ++out_.outside_model_sections;
+    ++linear_outside_;
+    out_.sections.push_back(sr);
+    return false;
+  }
+  // auto: the time engine for the sections at or above the watch level and for those where the
+  // linear model lifts a wheel.
+  if (options_.engine == Engine::kAuto && (sr.severity > 0 || linear_lift)) return RescoreInTime(sr, ps, best);
+  return true;
+}
+
+void SectionScorer::AddFinding(const SectionResponse& sr) {
+  const std::string band = prepared_.band.Label();
+  const bool lateral_worse = sr.ratio_y > sr.ratio_z;
+  const double value = lateral_worse ? sr.max_acc_y_ms2[0] : sr.max_acc_z_ms2[0];
+  const double limit = lateral_worse ? options_.allowable_y_ms2 : options_.allowable_z_ms2;
+  const double at = lateral_worse ? sr.max_acc_y_chainage_m[0] : sr.max_acc_z_chainage_m[0];
+  out_.findings.push_back(
+      {"response", lateral_worse ? Channel::kAccY : Channel::kAccZ, band, sr.section_start_m, sr.section_end_m, at,
+       value, limit, std::max(sr.ratio_z, sr.ratio_y), sr.severity, sr.speed_ms, kNaN,
+       // Three significant digits: 0.0512 against 0.0500, not 0.05 against 0.05 with ratio 1.07.
+       fmt::format("predicted carbody {} acceleration {:#.3g} m/s^2 at {:.1f} m vs allowable {:#.3g} m/s^2 ({}, {:.0f} "
+                   "km/h, {} engine, {} band)",
+                   lateral_worse ? "lateral" : "vertical", value, at, limit, options_.vehicle_name,
+                   units::MsToKmh(sr.speed_ms), sr.engine, band)});
+}
+
+void SectionScorer::ScoreSection(std::size_t k) {
+  SectionResponse sr;
+  sr.section_start_m = grid_.StartOf(grid_.IndexAt(k));
+  sr.section_end_m = sr.section_start_m + grid_.section_m;
+  sr.speed_ms = section_speed_[k];
+  sr.engine = options_.engine == Engine::kTime ? "time" : "frf";
+  const Place* best = nullptr;
+  if (!Placed(sr, k, best) || !Assessable(sr)) return;
+  const auto& ps = prepared_.segments[best->seg];
+  series_.At(sr.speed_ms, best->seg);  // the whole segment runs even for a section found bridged below
+  if (!Measured(sr, ps, *best) || !ScoreByModel(sr, ps, *best)) return;
+  if (sr.severity > 0) AddFinding(sr);
+  out_.sections.push_back(sr);
+}
+
+void SectionScorer::ScoreAll() {
+  for (std::size_t k = 0; k < grid_.size(); ++k) ScoreSection(k);
+}
+
+// Wheel lift is reported, not hidden in a Q/P of P = 0 (docs/model.md "Wheel lift").
+void SectionScorer::WarnOfWheelLift() {
+  long long lifted = 0;
+  const SectionResponse* longest = nullptr;
+  for (const auto& s : out_.sections)
+    if (s.status == SectionStatus::kScored && s.wheel_lift_s > 0) {
+      ++lifted;
+      if (!longest || s.wheel_lift_s > longest->wheel_lift_s) longest = &s;
+    }
+  if (longest)
+    out_.warnings.push_back(fmt::format(
+        "wheel lift (a wheel load of 0) in {} scored section{}: longest {:.1f} ms at {:.0f}-{:.0f} m ({} engine); Q/P "
+        "there is over the wheels in contact and overstated near lift (linear creep, not limited by friction) "
+        "(docs/model.md \"Wheel lift\")",
+        lifted, lifted == 1 ? "" : "s", 1e3 * longest->wheel_lift_s, longest->section_start_m, longest->section_end_m,
+        longest->engine));
+}
+
+// The warnings about the sections as a whole: wheel lift, not assessable, not scored.
+void SectionScorer::Summarise() {
+  WarnOfWheelLift();
+  if (not_assessable_ > 0)
+    out_.warnings.push_back(fmt::format("{} sections: {} not assessable for the carbody response (not ok, not findings): "
+                                        "{}; --assume-band MIN:MAX overrides the estimate",
+                                        grid_.size(), not_assessable_, not_assessable_reason_));
+  if (out_.outside_model_sections > linear_outside_)
+    out_.warnings.push_back(fmt::format(
         "{} sections not scored (outside_model): the time engine's run left the model's range of validity (a wheelset "
         "beyond the flange clearance of {:.1f} mm, or a non-finite state; docs/model.md \"Range of validity\")",
-        out.outside_model_sections - linear_outside, units::MToMm(options.vehicle.flange_clearance_m)));
-  if (linear_outside > 0)
-    out.warnings.push_back(fmt::format(
+        out_.outside_model_sections - linear_outside_, units::MToMm(options_.vehicle.flange_clearance_m)));
+  if (linear_outside_ > 0)
+    out_.warnings.push_back(fmt::format(
         "{} sections not scored (outside_model): the frf engine's linear wheel load reaches 0 there (unloading >= 1: "
         "the wheel would lift, the linear model does not hold; docs/model.md \"Range of validity\"); score them with "
         "--engine time or auto",
-        linear_outside));
-  if (out.not_converged_sections > 0)
-    out.warnings.push_back(fmt::format("{} sections not scored (not_converged): time-engine steps did not converge",
-                                       out.not_converged_sections));
+        linear_outside_));
+  if (out_.not_converged_sections > 0)
+    out_.warnings.push_back(fmt::format("{} sections not scored (not_converged): time-engine steps did not converge",
+                                        out_.not_converged_sections));
+}
 
-  // The series at the most used speed, in the recording's frame, for reports.
-  if (!speed_use.empty()) {
-    const double v = std::max_element(speed_use.begin(), speed_use.end(), [](const auto& a, const auto& b) {
-                       return a.second < b.second;
-                     })->first;
-    for (std::size_t s = 0; s < prepared.segments.size(); ++s) {
-      const auto& ps = prepared.segments[s];
-      const auto& r = series_at(v, s);
-      SegmentSeries ss;
-      ss.segment_index = ps.segment_index;
-      ss.first_chainage_m = ps.first_chainage_m;
-      ss.direction = ps.direction;
-      ss.spacing_m = ps.input.spacing_m;
-      ss.speed_ms = v;
-      for (std::size_t k = 0; k < r.acc_z[0].size(); ++k) {
-        ss.acc_z_ms2.push_back(static_cast<float>(r.acc_z[0][k]));
-        if (prepared.has_lateral) ss.acc_y_ms2.push_back(static_cast<float>(ps.direction * r.acc_y[0][k]));
-      }
-      out.series.push_back(std::move(ss));
+// The series at the most used speed, in the recording's frame, for reports.
+void SectionScorer::ReportSeries() {
+  if (speed_use_.empty()) return;
+  const double v = std::max_element(speed_use_.begin(), speed_use_.end(), [](const auto& a, const auto& b) {
+                     return a.second < b.second;
+                   })->first;
+  for (std::size_t s = 0; s < prepared_.segments.size(); ++s) {
+    const auto& ps = prepared_.segments[s];
+    const auto& r = series_.At(v, s);
+    SegmentSeries ss;
+    ss.segment_index = ps.segment_index;
+    ss.first_chainage_m = ps.first_chainage_m;
+    ss.direction = ps.direction;
+    ss.spacing_m = ps.input.spacing_m;
+    ss.speed_ms = v;
+    for (std::size_t k = 0; k < r.acc_z[0].size(); ++k) {
+      ss.acc_z_ms2.push_back(static_cast<float>(r.acc_z[0][k]));
+      if (prepared_.has_lateral) ss.acc_y_ms2.push_back(static_cast<float>(ps.direction * r.acc_y[0][k]));
     }
+    out_.series.push_back(std::move(ss));
   }
+}
+
+}  // namespace
+
+ResponseAnalysis ScoreResponse(const TrackRecord& record, const ResponseOptions& options) {
+  if (auto why = options.Validate(); !why.empty()) throw ConfigError("response scoring: " + why);
+  ResponseAnalysis out;
+  SectionScorer scorer(record, options, out);
+  scorer.ScoreAll();
+  scorer.Summarise();
+  scorer.ReportSeries();
   return out;
 }
 

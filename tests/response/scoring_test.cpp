@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "../vtsdm/sample_vehicle.hpp"
+#include "trackwave/core/error.hpp"
 #include "trackwave/core/units.hpp"
 #include "trackwave/dsp/generator.hpp"
 #include "trackwave/dsp/spectra.hpp"
@@ -337,6 +338,11 @@ TEST(ResponseScoring, SectionsWhoseRunLeftTheModelAreMarkedOutsideModelNotNotCon
   EXPECT_GE(not_converged, 5);
   EXPECT_EQ(a.not_converged_sections, not_converged);
   EXPECT_EQ(a.outside_model_sections, 0);
+}
+
+TEST(ResponseScoring, ARecordWithoutSegmentsIsAnErrorAsInTheGeometryAnalysis) {
+  // One section grid for both scorings (scoring::MakeSectionGrid): no samples, no sections.
+  EXPECT_THROW(ScoreResponse(TrackRecord{}, Options(Engine::kFrf, false)), InputError);
 }
 
 }  // namespace

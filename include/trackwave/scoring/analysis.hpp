@@ -15,6 +15,7 @@
 #include "trackwave/dsp/bandpass.hpp"
 #include "trackwave/dsp/chord.hpp"
 #include "trackwave/dsp/content.hpp"
+#include "trackwave/scoring/sections.hpp"
 #include "trackwave/scoring/tables.hpp"
 
 namespace trackwave::scoring {
@@ -77,13 +78,6 @@ std::string NotAssessableReason(const dsp::WavelengthRange& effective);
 /// `--assume-band MIN:MAX` [m]: 0.1 <= MIN < MAX <= 2000; throws ConfigError saying what was
 /// expected otherwise.
 dsp::WavelengthRange ParseAssumedBand(const std::string& text);
-
-/// Where the speed of a section comes from, in this order of precedence.
-struct SpeedSource {
-  std::optional<LineSpeedProfile> line_speeds;
-  std::optional<double> fixed_speed_ms;
-  bool use_speed_channel = true;
-};
 
 struct SectionStat {
   Channel channel;
@@ -153,11 +147,6 @@ struct AnalysisResult {
   /// Each geometry channel's content estimate (stored with the run as run_content).
   std::vector<ChannelContent> content;
 };
-
-/// The speed of each section [m/s] by its index k (the section [k L, (k + 1) L)): the line-speed
-/// file, the fixed speed, else the mean of the run's speed channel over the section; a section
-/// without any is absent.
-std::map<long long, double> SectionSpeeds(const TrackRecord& record, const SpeedSource& speeds, double section_m);
 
 /// The band filter's settling length: the distance from a record end (or gap) within which the
 /// zero-phase band-pass of order `order` still depends on how the record is extended beyond it.
