@@ -29,6 +29,7 @@
 #include "trackwave/app/report.hpp"
 #include "trackwave/core/error.hpp"
 #include "trackwave/core/shared_loop.hpp"
+#include "trackwave/core/threads.hpp"
 
 namespace trackwave::app {
 
@@ -293,8 +294,7 @@ class Pipeline : public core::LoopHelpers {
         slots_(files_.size()) {
     // --jobs N is the number of cores the batch computes on: up to N files at once, whose steps
     // share the N cores (see StepThreads).
-    const std::size_t cores = options.jobs > 0 ? static_cast<std::size_t>(options.jobs)
-                                               : std::max(1u, std::thread::hardware_concurrency());
+    const std::size_t cores = core::ThreadCount(options.jobs);
     jobs_ = std::max<std::size_t>(1, std::min(cores, files_.size()));
     cores_ = cores;
     serial_ = cores == 1;

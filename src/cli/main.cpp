@@ -8,6 +8,7 @@
 
 #include "common.hpp"
 #include "trackwave/core/trace.hpp"
+#include "trackwave/core/threads.hpp"
 #include "trackwave/core/error.hpp"
 #include "trackwave/core/version.hpp"
 #include "trackwave/app/fft_wisdom.hpp"
@@ -90,10 +91,12 @@ int main(int argc, char** argv) {
       std::cerr << "trackwave: warning: " << *wisdom << ": not FFTW wisdom this FFTW can read (ignored; "
                 << "`trackwave tune-fft` writes it again)\n";
   }
-  // The environment is part of the command line: a busy timeout the store cannot use is a usage
-  // error before anything is opened (exit 2), not a database error once one is.
+  // The environment is part of the command line: a busy timeout the store cannot use, or a
+  // thread count that is not one, is a usage error before anything is opened (exit 2), not a
+  // database or processing error once one is.
   try {
     store::BusyTimeoutMs();
+    core::ThreadCount();
   } catch (const ConfigError& e) {
     std::cerr << "trackwave: " << e.what() << "\n";
     return 2;

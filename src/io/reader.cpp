@@ -23,6 +23,7 @@
 #include "trackwave/core/numbers.hpp"
 #include "trackwave/core/error.hpp"
 #include "trackwave/core/memory.hpp"
+#include "trackwave/core/threads.hpp"
 #include "trackwave/io/plausibility.hpp"
 
 namespace trackwave::io {
@@ -1018,7 +1019,7 @@ RawTable ParseFile(const std::string& path, const ReaderProfile& profile, unsign
   // only the columns it fills. Up to the header the chunks are read in order on this thread;
   // after it, each chunk is read by its own parser lane on a worker (`threads` at once) and its
   // rows appended in file order, so the table, and the first error, are those of one pass.
-  if (threads == 0) threads = std::max(1u, std::min(4u, std::thread::hardware_concurrency()));
+  if (threads == 0) threads = core::ThreadCount();
   std::size_t size = 0;
   std::ifstream in = OpenForReading(path, size);
   std::optional<Sha256Stream> hash;

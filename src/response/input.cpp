@@ -112,8 +112,16 @@ void SmoothQOverP(vtsdm::ResponseSeries& series, double spacing_m) {
   }
 }
 
-PreparedInput PrepareInput(const TrackRecord& record, const InputOptions& options) {
-  PreparedInput out;
+namespace {
+
+// Which geometry channels the run has.
+struct GeometryChannels {
+  bool l = false, r = false, cl = false;  ///< ll_left, ll_right, cross_level
+  bool al = false, ar = false;            ///< al_left, al_right
+};
+
+// The response and wheel-rail bands; true when the wheel-rail band is a separate one.
+bool ChooseBands(const TrackRecord& record, const InputOptions& options, PreparedInput& out) {
   out.band = options.band ? *options.band : DefaultResponseBand(record);
   if (!(out.band.min_wavelength_m > 0 && out.band.max_wavelength_m > out.band.min_wavelength_m))
     throw ConfigError(fmt::format("response band {}: expected 0 < min < max", out.band.Label()));
@@ -124,36 +132,140 @@ PreparedInput PrepareInput(const TrackRecord& record, const InputOptions& option
     out.wheel_band = WheelForceBand(out.wheel_band, *options.wheel_lowpass_speed_ms);
   if (!(out.wheel_band.min_wavelength_m > 0 && out.wheel_band.max_wavelength_m > out.wheel_band.min_wavelength_m))
     throw ConfigError(fmt::format("wheel-rail band {}: expected 0 < min < max", out.wheel_band.Label()));
-  const bool separate = out.wheel_band.min_wavelength_m != out.band.min_wavelength_m ||
-                        out.wheel_band.max_wavelength_m != out.band.max_wavelength_m ||
-                        out.wheel_band.response != out.band.response;
+  return out.wheel_band.min_wavelength_m != out.band.min_wavelength_m ||
+         out.wheel_band.max_wavelength_m != out.band.max_wavelength_m || out.wheel_band.response != out.band.response;
+}
+
+// The channels that drive the model, with a warning for each one derived or missing.
+GeometryChannels FindChannels(const TrackRecord& record, PreparedInput& out) {
+  GeometryChannels g;
+  g.l = record.Has(Channel::kLlLeft);
+  g.r = record.Has(Channel::kLlRight);
+  g.cl = record.Has(Channel::kCrossLevel);
+  if (!g.l && !g.r) throw InputError("the run has no longitudinal level (ll_left / ll_right): nothing drives the model");
+  if (!(g.l && g.r))
+    out.warnings.push_back(g.cl ? fmt::format("{} derived from {} and cross_level", g.l ? "ll_right" : "ll_left",
+                                              g.l ? "ll_left" : "ll_right")
+                                : fmt::format("only {} recorded: applied to both rails (no roll input)",
+                                              g.l ? "ll_left" : "ll_right"));
+  g.al = record.Has(Channel::kAlLeft);
+  g.ar = record.Has(Channel::kAlRight);
+  out.has_lateral = g.al || g.ar;
+  if (!out.has_lateral) out.warnings.push_back("no alignment recorded: lateral response not computed");
+  else if (!(g.al && g.ar))
+    out.warnings.push_back(fmt::format("only {} recorded: used as the track centreline", g.al ? "al_left" : "al_right"));
+  return g;
+}
+
+// What one segment's model input is made from: its channels bridged once (marking `bridged`).
+struct SegmentSource {
+  const GeometryChannels& has;
+  bool lateral = false;  ///< the run has alignment
+  bool reverse = false;  ///< travel against the chainage
+  double lead_in_m = 0;
+  std::size_t n = 0;
+  double h = 0;
+  std::map<Channel, std::vector<double>> bridged;
+};
+
+// The missing rail's level from the known one and the cross level (or the known one alone).
+void DeriveMissingRail(const SegmentSource& s, const std::vector<double>& cl, std::vector<double>& left,
+                       std::vector<double>& right) {
+  std::vector<double>& missing = s.has.l ? right : left;
+  const std::vector<double>& known = s.has.l ? left : right;
+  missing = known;
+  if (s.has.cl)
+    for (std::size_t i = 0; i < s.n; ++i) missing[i] = s.has.l ? known[i] - cl[i] : known[i] + cl[i];
+}
+
+// The model input in one band: filtered, tapered in and out, in the travel frame.
+vtsdm::RailInput InputInBand(const SegmentSource& s, const dsp::Band& band, int order) {
+  auto filtered = [&](Channel c) { return dsp::BandpassZeroPhase(s.bridged.at(c), s.h, band, order); };
+  const std::size_t n = s.n;
+  std::vector<double> left, right, lateral;
+  if (s.has.l) left = filtered(Channel::kLlLeft);
+  if (s.has.r) right = filtered(Channel::kLlRight);
+  if (!(s.has.l && s.has.r)) DeriveMissingRail(s, s.has.cl ? filtered(Channel::kCrossLevel) : std::vector<double>{}, left, right);
+  if (s.lateral) {
+    std::vector<double> al = s.has.al ? filtered(Channel::kAlLeft) : std::vector<double>{};
+    std::vector<double> ar = s.has.ar ? filtered(Channel::kAlRight) : std::vector<double>{};
+    lateral.resize(n);
+    for (std::size_t i = 0; i < n; ++i)
+      lateral[i] = s.has.al && s.has.ar ? 0.5 * (al[i] + ar[i]) : s.has.al ? al[i] : ar[i];
+  }
+  // Raised-cosine taper in and out.
+  for (std::size_t i = 0; i < n; ++i) {
+    const double from_end = std::min(static_cast<double>(i), static_cast<double>(n - 1 - i)) * s.h;
+    if (from_end >= s.lead_in_m) continue;
+    const double w = 0.5 * (1 - std::cos(units::kPi * from_end / s.lead_in_m));
+    left[i] *= w;
+    right[i] *= w;
+    if (!lateral.empty()) lateral[i] *= w;
+  }
+  vtsdm::RailInput in;
+  in.spacing_m = s.h;
+  if (s.reverse) {
+    // The vehicle's left is the track's right; its +y is the track's -y.
+    std::reverse(left.begin(), left.end());
+    std::reverse(right.begin(), right.end());
+    std::reverse(lateral.begin(), lateral.end());
+    for (auto& v : lateral) v = -v;
+    in.left_m = std::move(right);
+    in.right_m = std::move(left);
+  } else {
+    in.left_m = std::move(left);
+    in.right_m = std::move(right);
+  }
+  in.lateral_m = std::move(lateral);
+  return in;
+}
+
+// Segment si's model input in the response band (and the wheel-rail band when `separate`).
+PreparedSegment PrepareSegment(const Segment& seg, std::size_t si, const GeometryChannels& has, const PreparedInput& out,
+                               const InputOptions& options, double lead_in, bool separate) {
+  PreparedSegment ps;
+  ps.segment_index = si;
+  ps.lead_in_m = lead_in;
+  ps.settle_m = options.settle_m;
+  ps.bridged.assign(seg.size(), 0);
+  SegmentSource source{has, out.has_lateral, out.travel == TravelDirection::kDecreasing, lead_in, seg.size(),
+                       seg.spacing_m, {}};
+  for (Channel c : {Channel::kLlLeft, Channel::kLlRight, Channel::kCrossLevel, Channel::kAlLeft, Channel::kAlRight}) {
+    const bool used = c == Channel::kLlLeft ? has.l : c == Channel::kLlRight ? has.r
+                      : c == Channel::kCrossLevel ? has.cl && !(has.l && has.r)
+                      : c == Channel::kAlLeft ? has.al : has.ar;
+    if (used) source.bridged[c] = Bridge(seg.channels.at(c), ps.bridged);
+  }
+  ps.input = InputInBand(source, out.band, options.filter_order);
+  if (separate) ps.wheel_input = InputInBand(source, out.wheel_band, options.wheel_filter_order);
+  if (source.reverse) {
+    ps.bridged = std::vector<unsigned char>(ps.bridged.rbegin(), ps.bridged.rend());
+    ps.first_chainage_m = seg.end_chainage_m();
+    ps.direction = -1;
+  } else {
+    ps.first_chainage_m = seg.start_chainage_m;
+    ps.direction = 1;
+  }
+  return ps;
+}
+
+}  // namespace
+
+PreparedInput PrepareInput(const TrackRecord& record, const InputOptions& options) {
+  PreparedInput out;
+  const bool separate = ChooseBands(record, options, out);
   out.travel = options.travel ? *options.travel : record.travel_direction;
   const double lead_in = options.lead_in_m ? *options.lead_in_m : out.band.max_wavelength_m;
   if (!(lead_in >= 0)) throw ConfigError(fmt::format("lead-in {} m: expected >= 0", lead_in));
   if (!(options.settle_m >= 0)) throw ConfigError(fmt::format("settling length {} m: expected >= 0", options.settle_m));
-  const bool has_l = record.Has(Channel::kLlLeft), has_r = record.Has(Channel::kLlRight);
-  const bool has_cl = record.Has(Channel::kCrossLevel);
-  if (!has_l && !has_r) throw InputError("the run has no longitudinal level (ll_left / ll_right): nothing drives the model");
-  if (!(has_l && has_r))
-    out.warnings.push_back(has_cl ? fmt::format("{} derived from {} and cross_level", has_l ? "ll_right" : "ll_left",
-                                                has_l ? "ll_left" : "ll_right")
-                                  : fmt::format("only {} recorded: applied to both rails (no roll input)",
-                                                has_l ? "ll_left" : "ll_right"));
-  const bool has_al = record.Has(Channel::kAlLeft), has_ar = record.Has(Channel::kAlRight);
-  out.has_lateral = has_al || has_ar;
-  if (!out.has_lateral) out.warnings.push_back("no alignment recorded: lateral response not computed");
-  else if (!(has_al && has_ar))
-    out.warnings.push_back(fmt::format("only {} recorded: used as the track centreline", has_al ? "al_left" : "al_right"));
+  const GeometryChannels has = FindChannels(record, out);
   for (const dsp::Band* b : {&out.band, &out.wheel_band})
     if (b->min_wavelength_m < 2 * record.segments.front().spacing_m)
       throw ConfigError(fmt::format("{} band {}: the run's {:g} m spacing carries wavelengths down to {:g} m only",
                                     b == &out.band ? "response" : "wheel-rail", b->Label(),
                                     record.segments.front().spacing_m, 2 * record.segments.front().spacing_m));
-
-  const bool reverse = out.travel == TravelDirection::kDecreasing;
   for (std::size_t si = 0; si < record.segments.size(); ++si) {
     const Segment& seg = record.segments[si];
-    const std::size_t n = seg.size();
     const double length = seg.end_chainage_m() - seg.start_chainage_m;
     // The vehicle (about 25 m) must leave the lead-in and reach the lead-out with room to score.
     if (length < 2 * lead_in + options.settle_m + 50) {
@@ -164,79 +276,7 @@ PreparedInput PrepareInput(const TrackRecord& record, const InputOptions& option
                                          options.settle_m));
       continue;
     }
-    PreparedSegment ps;
-    ps.segment_index = si;
-    ps.lead_in_m = lead_in;
-    ps.settle_m = options.settle_m;
-    ps.bridged.assign(n, 0);
-    // The channels bridged once (marking ps.bridged), then filtered to each band.
-    std::map<Channel, std::vector<double>> bridged;
-    for (Channel c : {Channel::kLlLeft, Channel::kLlRight, Channel::kCrossLevel, Channel::kAlLeft, Channel::kAlRight}) {
-      const bool used = c == Channel::kLlLeft ? has_l : c == Channel::kLlRight ? has_r
-                        : c == Channel::kCrossLevel ? has_cl && !(has_l && has_r)
-                        : c == Channel::kAlLeft ? has_al : has_ar;
-      if (used) bridged[c] = Bridge(seg.channels.at(c), ps.bridged);
-    }
-    const double h = seg.spacing_m;
-    // The model input in one band: filtered, tapered in and out, in the travel frame.
-    auto make_input = [&](const dsp::Band& band, int order) {
-      auto filtered = [&](Channel c) { return dsp::BandpassZeroPhase(bridged.at(c), h, band, order); };
-      std::vector<double> left, right, lateral;
-      if (has_l) left = filtered(Channel::kLlLeft);
-      if (has_r) right = filtered(Channel::kLlRight);
-      if (!(has_l && has_r)) {
-        std::vector<double> cl;
-        if (has_cl) cl = filtered(Channel::kCrossLevel);
-        std::vector<double>& missing = has_l ? right : left;
-        const std::vector<double>& known = has_l ? left : right;
-        missing = known;
-        if (has_cl)
-          for (std::size_t i = 0; i < n; ++i) missing[i] = has_l ? known[i] - cl[i] : known[i] + cl[i];
-      }
-      if (out.has_lateral) {
-        std::vector<double> al = has_al ? filtered(Channel::kAlLeft) : std::vector<double>{};
-        std::vector<double> ar = has_ar ? filtered(Channel::kAlRight) : std::vector<double>{};
-        lateral.resize(n);
-        for (std::size_t i = 0; i < n; ++i)
-          lateral[i] = has_al && has_ar ? 0.5 * (al[i] + ar[i]) : has_al ? al[i] : ar[i];
-      }
-      // Raised-cosine taper in and out.
-      for (std::size_t i = 0; i < n; ++i) {
-        const double from_end = std::min(static_cast<double>(i), static_cast<double>(n - 1 - i)) * h;
-        if (from_end >= lead_in) continue;
-        const double w = 0.5 * (1 - std::cos(units::kPi * from_end / lead_in));
-        left[i] *= w;
-        right[i] *= w;
-        if (!lateral.empty()) lateral[i] *= w;
-      }
-      vtsdm::RailInput in;
-      in.spacing_m = h;
-      if (reverse) {
-        // The vehicle's left is the track's right; its +y is the track's -y.
-        std::reverse(left.begin(), left.end());
-        std::reverse(right.begin(), right.end());
-        std::reverse(lateral.begin(), lateral.end());
-        for (auto& v : lateral) v = -v;
-        in.left_m = std::move(right);
-        in.right_m = std::move(left);
-      } else {
-        in.left_m = std::move(left);
-        in.right_m = std::move(right);
-      }
-      in.lateral_m = std::move(lateral);
-      return in;
-    };
-    ps.input = make_input(out.band, options.filter_order);
-    if (separate) ps.wheel_input = make_input(out.wheel_band, options.wheel_filter_order);
-    if (reverse) {
-      ps.bridged = std::vector<unsigned char>(ps.bridged.rbegin(), ps.bridged.rend());
-      ps.first_chainage_m = seg.end_chainage_m();
-      ps.direction = -1;
-    } else {
-      ps.first_chainage_m = seg.start_chainage_m;
-      ps.direction = 1;
-    }
-    out.segments.push_back(std::move(ps));
+    out.segments.push_back(PrepareSegment(seg, si, has, out, options, lead_in, separate));
   }
   return out;
 }

@@ -9,9 +9,9 @@
 #include <atomic>
 #include <exception>
 #include <map>
-#include <thread>
 
 #include "trackwave/core/numbers.hpp"
+#include "trackwave/core/threads.hpp"
 #include "trackwave/core/error.hpp"
 #include "trackwave/core/units.hpp"
 #include "trackwave/dsp/bandpass.hpp"
@@ -510,9 +510,7 @@ AnalysisResult AnalyzeRecord(const TrackRecord& record, const ThresholdTable& th
     if (record.Has(ch)) present.push_back(ch);
   std::vector<AnalysisResult> partial(present.size());
   std::vector<std::map<std::string, std::string>> reasons(present.size());
-  const unsigned threads = std::min<unsigned>(static_cast<unsigned>(present.size()),
-                                              options.threads > 0 ? static_cast<unsigned>(options.threads)
-                                                                  : std::max(1u, std::thread::hardware_concurrency()));
+  const unsigned threads = std::min<unsigned>(static_cast<unsigned>(present.size()), core::ThreadCount(options.threads));
   core::RunShared(present.size(), threads, options.helpers, [&](std::size_t i) {
     AnalyzeChannel(plan, present[i], partial[i], reasons[i]);
     if (channel_done) channel_done(partial[i]);

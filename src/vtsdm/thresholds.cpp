@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "trackwave/core/error.hpp"
+#include "trackwave/core/threads.hpp"
 #include "trackwave/core/units.hpp"
 
 namespace trackwave::vtsdm {
@@ -33,8 +34,7 @@ class JobPool {
     wake_.notify_one();
   }
   void Run(int threads) {
-    const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-    const unsigned t = threads > 0 ? static_cast<unsigned>(threads) : hw;
+    const unsigned t = core::ThreadCount(threads);
     std::vector<std::thread> pool;
     for (unsigned w = 1; w < t; ++w) pool.emplace_back([this] { Work(); });
     Work();

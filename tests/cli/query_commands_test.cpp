@@ -226,6 +226,21 @@ TEST_F(QueryCommands, ABadBusyTimeoutIsAUsageError) {
     EXPECT_EQ(Run("runs --db " + Db(), "TRACKWAVE_BUSY_TIMEOUT_MS=" + v + " ").status, 0) << v;
 }
 
+// A thread count in TRACKWAVE_THREADS that is not one (core::ThreadCount) is refused before any
+// database is opened (exit 2), naming the variable, the value and the range.
+TEST_F(QueryCommands, ABadThreadCountIsAUsageError) {
+  ASSERT_EQ(Run("ingest sample_data/line_a_up.csv --db " + Db()).status, 0);
+  for (const std::string v : {"0", "-1", "two", "", "1025"}) {
+    const auto r = Run("runs --db " + Db(), "TRACKWAVE_THREADS='" + v + "' ");
+    EXPECT_EQ(r.status, 2) << "'" << v << "'";
+    EXPECT_NE(r.err.find("TRACKWAVE_THREADS=" + v + ": expected a whole number of threads from 1 to 1024"),
+              std::string::npos)
+        << r.err;
+    EXPECT_EQ(r.out, "");
+  }
+  EXPECT_EQ(Run("runs --db " + Db(), "TRACKWAVE_THREADS=1 ").status, 0);
+}
+
 // Item 4 (repro 9): a database in a directory the user cannot write (a backup on a read-only
 // mount) is read by the read-only commands: opened immutable when no write-ahead log holds
 // commits; a non-empty -wal there is refused, naming it. Needs a user the directory refuses:

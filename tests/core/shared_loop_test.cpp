@@ -3,8 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
-#include <chrono>
+#include <condition_variable>
 #include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <thread>
 #include <vector>
@@ -21,26 +22,50 @@ class Recorder : public LoopHelpers {
   std::vector<std::shared_ptr<SharedLoop>> loops;
 };
 
-TEST(SharedLoop, EveryItemRunsOnceOnItsOwnThreadsAndOnHelpersThatJoin) {
+TEST(SharedLoop, AHelperThatJoinsWhileTheOwnerIsBusyTakesTheItemsLeft) {
+  // One thread of its own: the owner takes item 0 first and, inside it, waits until a helper
+  // that joined has run item 1. No timing: the helper cannot find the loop closed, because the
+  // owner only closes it once item 0 is done.
+  std::vector<std::atomic<int>> runs(50);
+  Recorder helpers;
+  std::thread helper;
+  std::mutex mutex;
+  std::condition_variable done;
+  std::thread::id ran_item_1;
+  RunShared(runs.size(), 1, &helpers, [&](std::size_t i) {
+    if (i == 0) {
+      ASSERT_EQ(helpers.loops.size(), 1u);
+      helper = std::thread([loop = helpers.loops.front()] { loop->Join(); });
+      std::unique_lock<std::mutex> lock(mutex);
+      done.wait(lock, [&] { return ran_item_1 != std::thread::id{}; });
+    }
+    if (i == 1) {
+      std::lock_guard<std::mutex> lock(mutex);
+      ran_item_1 = std::this_thread::get_id();
+      done.notify_all();
+    }
+    ++runs[i];
+  });
+  helper.join();
+  EXPECT_NE(ran_item_1, std::this_thread::get_id()) << "item 1 ran on the helper";
+  for (std::size_t i = 0; i < runs.size(); ++i) EXPECT_EQ(runs[i], 1) << "item " << i;
+}
+
+TEST(SharedLoop, EveryItemRunsOnceWheneverAHelperJoins) {
+  // Threads of its own and a helper started from the first item: whether the helper joins in
+  // time to take items is the scheduler's choice, so only what holds for every interleaving is
+  // checked: each item once, and Run and the helper's Join both return.
   for (unsigned threads : {1u, 2u, 4u}) {
     std::vector<std::atomic<int>> runs(50);
-    std::atomic<bool> helper_ran{false};
     Recorder helpers;
     std::thread helper;
+    std::atomic<bool> started{false};
     RunShared(runs.size(), threads, &helpers, [&](std::size_t i) {
-      // The first item starts a helper that joins while the loop is under way.
-      if (i == 0) {
-        EXPECT_EQ(helpers.loops.size(), 1u);
-        helper = std::thread([loop = helpers.loops.front(), &helper_ran] {
-          helper_ran = true;
-          loop->Join();
-        });
-      }
-      std::this_thread::sleep_for(std::chrono::microseconds(200));
+      if (!started.exchange(true))
+        helper = std::thread([loop = helpers.loops.front()] { loop->Join(); });
       ++runs[i];
     });
     helper.join();
-    EXPECT_TRUE(helper_ran);
     for (std::size_t i = 0; i < runs.size(); ++i) EXPECT_EQ(runs[i], 1) << "item " << i << ", " << threads << " threads";
   }
 }

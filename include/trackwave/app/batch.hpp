@@ -37,7 +37,7 @@ struct BatchOptions {
   PsdSettings psd;                           ///< Welch PSD of each geometry channel
   std::optional<std::string> report_dir;     ///< each new analysed run's HTML report goes here
   /// Cores to compute on: this many files at once, or fewer files whose analyses share them;
-  /// 0 = one per hardware thread.
+  /// 0 = core::ThreadCount's default.
   int jobs = 0;
 };
 

@@ -36,8 +36,8 @@ RawTable ParseTable(const std::string& text, const ReaderProfile& profile,
 TrackRecord BuildRecord(RawTable table, const RepairOptions& options);
 
 /// ParseTable on a file, streamed in 1 MiB chunks (the whole file is never held in memory).
-/// The chunks after the header are read on `threads` threads (0: the machine's cores, at most
-/// 4); the table and the first error are the same for any number. With `sha256`, the file's
+/// The chunks after the header are read on `threads` threads (0: core::ThreadCount's default);
+/// the table and the first error are the same for any number. With `sha256`, the file's
 /// hex SHA-256 is computed from the same reads (Sha256File's value).
 RawTable ParseFile(const std::string& path, const ReaderProfile& profile, unsigned threads = 0,
                    std::string* sha256 = nullptr);

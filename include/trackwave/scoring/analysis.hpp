@@ -35,7 +35,7 @@ struct AnalysisOptions {
   /// The band filters' response (docs/signal_processing.md): the Butterworth gain once, or
   /// squared as a forward-backward IIR filter gives.
   dsp::FilterResponse filter_response = dsp::FilterResponse::kSingle;
-  /// Worker threads over channels; 0 = one per hardware thread. Results do not depend on it.
+  /// Worker threads over channels; 0 = core::ThreadCount's default. Results do not depend on it.
   int threads = 0;
   /// Threads that may join the loop over channels once they are free (not owned; may be null).
   core::LoopHelpers* helpers = nullptr;

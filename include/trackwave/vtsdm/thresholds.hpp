@@ -39,7 +39,7 @@ struct ThresholdOptions {
   double round_step_m = 1e-3;
   int waves = 10;
   SimulationOptions simulation;        ///< speed is overwritten per case
-  int threads = 0;                     ///< 0 = one per hardware thread
+  int threads = 0;                     ///< 0 = core::ThreadCount's default
   /// Paper protocol: simulate only the grid points that can hold the sensitive wavelength
   /// (0 = every point, the paper's full sweep). A point is simulated if its steady response is
   /// at least this fraction of the steady peak at that speed, and transient_bound times its
