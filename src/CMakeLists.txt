@@ -2,7 +2,7 @@
 # Modules, lowest layer first. Each links only the layers below it (docs/architecture.md).
 configure_file(core/version.cpp.in ${PROJECT_BINARY_DIR}/generated/version.cpp @ONLY)
 trackwave_module(core
-  SOURCES core/channel.cpp core/date.cpp core/memory.cpp core/names.cpp core/numbers.cpp core/paths.cpp core/shared_loop.cpp core/test_hooks.cpp core/trace.cpp ${PROJECT_BINARY_DIR}/generated/version.cpp
+  SOURCES core/channel.cpp core/date.cpp core/memory.cpp core/names.cpp core/numbers.cpp core/paths.cpp core/shared_loop.cpp core/test_hooks.cpp core/threads.cpp core/trace.cpp ${PROJECT_BINARY_DIR}/generated/version.cpp
   DEPS Threads::Threads)
 
 include(${PROJECT_SOURCE_DIR}/cmake/Embed.cmake)
@@ -30,7 +30,7 @@ trackwave_module(params
   DEPS trackwave::vtsdm trackwave::io tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
 
 trackwave_module(scoring
-  SOURCES scoring/tables.cpp scoring/analysis.cpp scoring/content.cpp
+  SOURCES scoring/tables.cpp scoring/sections.cpp scoring/analysis.cpp scoring/content.cpp
   DEPS trackwave::dsp trackwave::io trackwave::vtsdm Threads::Threads)
 
 trackwave_module(compare
