@@ -51,6 +51,13 @@ std::vector<RunListing> ListRuns(const store::Database& db, const std::optional<
   return out;
 }
 
+std::vector<long long> AllRunIds(const store::Database& db) {
+  std::vector<long long> ids;
+  for (const auto& r : db.ListRuns()) ids.push_back(r.id);
+  if (ids.empty()) throw InputError(fmt::format("{}: no runs stored: nothing to analyse (ingest a file first)", db.path()));
+  return ids;
+}
+
 FindingsListing ListFindings(const store::Database& db, const FindingsQuery& query) {
   RequireRunAndLine(db, query.run, query.line);
   FindingsListing out;

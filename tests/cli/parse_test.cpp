@@ -50,5 +50,30 @@ TEST(ParseCommands, SectionsNeedsARun) {
   EXPECT_EQ(ParseSections({"--db", "x", "--run", "3"}, q.ctx).run_id, 3);
 }
 
+TEST(ParseCommands, AnalyzeNeedsRunsOrAllAndChecksTheVehicleOptions) {
+  Quiet q;
+  const auto o = ParseAnalyze({"--db", "x", "--run", "1", "--run", "3", "--line-speed-kmh", "300"}, q.ctx);
+  EXPECT_EQ(o.run_ids, (std::vector<long long>{1, 3}));
+  EXPECT_FALSE(o.response);
+  EXPECT_EQ(o.request.line_speed_kmh, 300);
+  EXPECT_EQ(o.format, present::Format::kTable);
+  EXPECT_TRUE(ParseAnalyze({"--db", "x", "--all"}, q.ctx).run_ids.empty());  // every stored run
+  EXPECT_THROW(ParseAnalyze({"--db", "x"}, q.ctx), UsageError);
+  EXPECT_THROW(ParseAnalyze({"--db", "x", "--all", "--run", "1"}, q.ctx), UsageError);
+  EXPECT_THROW(ParseAnalyze({"--db", "x", "--all", "--travel", "decreasing"}, q.ctx), UsageError);  // needs --vehicle
+  EXPECT_THROW(ParseAnalyze({"--db", "x", "--all", "--line-speed-kmh", "1000"}, q.ctx), UsageError);
+  const auto v = ParseAnalyze({"--db", "x", "--all", "--vehicle", "v.toml", "--travel", "decreasing"}, q.ctx);
+  ASSERT_TRUE(v.response);
+  EXPECT_EQ(v.response->vehicle_file, "v.toml");  // named, not read: parsing opens nothing
+  EXPECT_EQ(*v.response->travel, "decreasing");
+  EXPECT_EQ(v.response->engine, "frf");
+  try {
+    ParseAnalyze({"--db", "x", "--all", "--vehicle", "v.toml", "--travel", "up"}, q.ctx);
+    FAIL() << "--travel up accepted";
+  } catch (const UsageError& e) {
+    EXPECT_STREQ(e.what(), "--travel up: expected increasing or decreasing");
+  }
+}
+
 }  // namespace
 }  // namespace trackwave::cli

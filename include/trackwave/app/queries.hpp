@@ -24,6 +24,10 @@ struct RunListing {
 /// The stored runs (of `line` if given, which must exist: RequireRunAndLine).
 std::vector<RunListing> ListRuns(const store::Database& db, const std::optional<std::string>& line);
 
+/// The ids of every stored run (analyze --all); InputError when there is none: an empty database
+/// given for a full one is an error, not a success.
+std::vector<long long> AllRunIds(const store::Database& db);
+
 struct FindingsQuery {
   std::optional<long long> run;
   std::optional<std::string> line;

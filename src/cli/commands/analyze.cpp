@@ -8,7 +8,8 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
-#include "common.hpp"
+#include "commands/commands.hpp"
+#include "present/json.hpp"
 #include "present/format.hpp"
 #include "options/model.hpp"
 #include "present/findings.hpp"
@@ -119,18 +120,19 @@ nlohmann::json ResponseMaximaJson(const response::ResponseAnalysis& r) {
                            {"engine", lift->engine}};
   return out;
 }
-}  // namespace
 
-int RunAnalyze(const std::vector<std::string>& args, Context& ctx) {
-  const CommandSpec spec{
-      "analyze", "section statistics (D1/D2/D3), scoring against management thresholds and defect limits, and "
-      "scoring by the vehicle model's predicted carbody response",
-      "trackwave analyze --db DB (--run ID [--run ID2 ...] | --all) [--section-m 200] [--filter-response single|squared] "
-      "[--thresholds F | --threshold-table NAME | --no-thresholds] [--limits F] [--line-speeds F | --line-speed-kmh V] [--vehicle V.toml "
-      "[--track rigid|flexible|FILE] [--engine frf|time|auto] [--response-band MIN:MAX] [--travel increasing|decreasing] "
-      "[--allowable-ms2 A] [--allowable-lateral-ms2 A]] [--reference-spectrum NAME] [--assume-band MIN:MAX] [--format table|json]",
-      "trackwave analyze --db track.db --run 1 --thresholds sample_data/thresholds_paper_table3.csv "
-      "--limits sample_data/limits_example.csv --line-speed-kmh 350"};
+const CommandSpec kSpec{
+    "analyze", "section statistics (D1/D2/D3), scoring against management thresholds and defect limits, and "
+    "scoring by the vehicle model's predicted carbody response",
+    "trackwave analyze --db DB (--run ID [--run ID2 ...] | --all) [--section-m 200] [--filter-response single|squared] "
+    "[--thresholds F | --threshold-table NAME | --no-thresholds] [--limits F] [--line-speeds F | --line-speed-kmh V] [--vehicle V.toml "
+    "[--track rigid|flexible|FILE] [--engine frf|time|auto] [--response-band MIN:MAX] [--travel increasing|decreasing] "
+    "[--allowable-ms2 A] [--allowable-lateral-ms2 A]] [--reference-spectrum NAME] [--assume-band MIN:MAX] [--format table|json]",
+    "trackwave analyze --db track.db --run 1 --thresholds sample_data/thresholds_paper_table3.csv "
+    "--limits sample_data/limits_example.csv --line-speed-kmh 350"};
+
+// The analysis options of analyze: the analysis request, and the vehicle's with --vehicle.
+po::options_description AnalyzeOptionsDescription() {
   po::options_description opts("Options");
   opts.add_options()("db", po::value<std::string>()->required(), "SQLite database")(
       "run", po::value<std::vector<long long>>(), "run id (repeatable)")("all", "analyse every stored run")(
@@ -144,130 +146,148 @@ int RunAnalyze(const std::vector<std::string>& args, Context& ctx) {
       "allowable-lateral-ms2", po::value<double>()->default_value(0.6, "0.6"), "allowable lateral carbody acceleration [m/s^2]");
   present::AddFormatOption(opts, present::Summary());
   AddAnalysisOptions(opts);
-  auto vm = ParseArgs(spec, args, opts, nullptr, ctx);
-  const auto format = std::string(present::ToString(present::FormatFromArgs(vm, present::Summary())));
+  return opts;
+}
+
+// --vehicle's response request (--track, --engine, --response-band, --travel, --allowable-*).
+app::ResponseRequest ResponseRequestFromArgs(const po::variables_map& vm) {
+  app::ResponseRequest rreq;
+  rreq.vehicle_file = vm["vehicle"].as<std::string>();
+  rreq.track = vm["track"].as<std::string>();
+  rreq.engine = vm["engine"].as<std::string>();
+  if (rreq.engine != "frf" && rreq.engine != "time" && rreq.engine != "auto")
+    throw UsageError(fmt::format("--engine {}: expected frf, time or auto", rreq.engine));
+  if (vm.count("response-band")) rreq.response_band = ResponseBandOption(vm["response-band"].as<std::string>());
+  if (vm.count("travel")) rreq.travel = TravelOption(vm["travel"].as<std::string>());
+  rreq.allowable_z_ms2 = vm["allowable-ms2"].as<double>();
+  rreq.allowable_y_ms2 = vm["allowable-lateral-ms2"].as<double>();
+  if (!(rreq.allowable_z_ms2 > 0) || !(rreq.allowable_y_ms2 > 0))
+    throw UsageError("--allowable-ms2 / --allowable-lateral-ms2: expected > 0");
+  return rreq;
+}
+
+// The response part of a run's JSON: null without --vehicle.
+nlohmann::json ResponseSummaryJson(const response::ResponseAnalysis& r) {
+      std::map<std::string, int> by_status;
+  int lifted = 0;
+  for (const auto& s : r.sections) {
+    ++by_status[ToString(s.status)];  // keyed by the text: JSON's key order
+    lifted += s.status == response::SectionStatus::kScored && s.wheel_lift_s > 0;
+  }
+  const nlohmann::json maxima = ResponseMaximaJson(r);
+  return {{"engine", r.engine}, {"vehicle", r.vehicle}, {"track", r.track},
+        {"band_m", {r.band.min_wavelength_m, r.band.max_wavelength_m}},
+        {"wheel_band_m", {r.wheel_band.min_wavelength_m, r.wheel_band.max_wavelength_m}},
+        {"wheel_processing", response::kWheelProcessing},
+        {"travel", ToString(r.travel)},
+        {"lead_in_m", r.lead_in_m}, {"settle_m", r.settle_m}, {"sections_by_status", by_status},
+        {"sections_with_wheel_lift", lifted},
+        {"max_acc_z_ms2", maxima["max_acc_z_ms2"].is_null() ? nlohmann::json() : maxima["max_acc_z_ms2"]["value"]},
+        {"maxima", maxima},
+        {"maxima_window",
+         "each maximum is taken over its section's scored window (window_m: carbody-centre chainage, the part of "
+         "the section outside every segment's lead-in, settling length and lead-out); sections inside them are "
+         "not scored"},
+        {"findings", r.findings.size()}};
+}
+
+nlohmann::json RunScoreJson(const app::RunScore& o, const app::AnalysisPlan& plan) {
+  if (!o.analysis) return {{"run_id", o.run_id}, {"error", o.error}};
+  const auto& result = o.analysis->result;
+  nlohmann::json fj = nlohmann::json::array();
+  for (const auto& f : result.findings) fj.push_back(FindingJson(f));
+  nlohmann::json warnings = result.warnings;
+  nlohmann::json rj;  // null without --vehicle
+  if (o.response) {
+    for (const auto& f : o.response->findings) fj.push_back(FindingJson(f));
+    for (const auto& w : o.response->warnings) warnings.push_back("response: " + w);
+    rj = ResponseSummaryJson(*o.response);
+  }
+  return {{"run_id", o.run_id}, {"sections", result.section_count}, {"thresholds", plan.thresholds.label},
+          {"threshold_rows", nlohmann::json::parse(store::AppliedThresholdsJson(result.thresholds))},
+          {"thresholds_by_default", plan.thresholds_by_default}, {"findings", fj}, {"warnings", warnings},
+          {"not_assessable_sections", scoring::NotAssessableSections(result.stats)},
+          {"content", app::ContentJson(result.content)},
+          {"response", rj}};
+}
+
+void PrintRunScore(const app::RunScore& o, const app::AnalysisPlan& plan, std::ostream& out) {
+  const auto& result = o.analysis->result;
+  const auto by_sev = app::CountBySeverity(result);
+  const std::size_t not_assessable = scoring::NotAssessableSections(result.stats);
+  out << fmt::format("run {}: {} scored against {}{}: {} findings ({} urgent, {} action, {} watch){}\n",
+                         o.run_id, ScoredSectionsText(result, plan.options.section_m), plan.thresholds.label,
+                         plan.thresholds_by_default ? ", the newest stored table (--threshold-table picks another, "
+                                                      "--no-thresholds none)"
+                                                    : "",
+                         result.findings.size(), by_sev[3], by_sev[2], by_sev[1],
+                         not_assessable ? fmt::format("; {} not assessable (long-wave score beyond the content)",
+                                                      not_assessable)
+                                        : std::string());
+  for (const auto& t : result.thresholds) out << "  " << ThresholdRowLine(t) << "\n";
+  for (const auto& f : result.findings) out << FindingLine(f) << "\n";
+  for (const auto& w : result.warnings) out << "  warning: " << w << "\n";
+  if (o.response) {
+    const auto& r = *o.response;
+    out << fmt::format("run {}: response of {} ({} engine, {} track, {} band, wheel-rail outputs {}, travel {}): "
+                           "{}, {} findings (allowable {} / {} m/s2); `trackwave sections` lists them\n",
+                           o.run_id, r.vehicle, r.engine, r.track, r.band.RoundedLabel(), r.wheel_band.RoundedLabel(),
+                           ToString(r.travel), ScoredResponseText(r), r.findings.size(),
+                           Significant(r.allowable_z_ms2), Significant(r.allowable_y_ms2));
+    for (const auto& f : r.findings) out << FindingLine(f) << "\n";
+    for (const auto& w : r.warnings) out << "  warning: " << w << "\n";
+  }
+}
+
+}  // namespace
+
+AnalyzeOptions ParseAnalyze(const std::vector<std::string>& args, Context& ctx) {
+  po::options_description opts = AnalyzeOptionsDescription();
+  auto vm = ParseArgs(kSpec, args, opts, nullptr, ctx);
+  AnalyzeOptions o;
+  o.format = present::FormatFromArgs(vm, present::Summary());
   if (vm.count("thresholds") && vm.count("threshold-table"))
     throw UsageError("--thresholds and --threshold-table: give one of them");
   if (vm.count("run") == vm.count("all")) throw UsageError("give --run ID (one or more) or --all");
-
-  app::AnalysisRequest request = AnalysisRequestFromArgs(vm);
-  const bool by_response = vm.count("vehicle") > 0;
+  o.db = vm["db"].as<std::string>();
+  if (vm.count("run")) o.run_ids = vm["run"].as<std::vector<long long>>();
+  o.request = AnalysisRequestFromArgs(vm);
   // Table scoring with the table given, else the newest stored one (--no-thresholds: none);
   // response scoring with --vehicle; with neither, statistics and limits and a warning.
-  app::ResponseRequest rreq;
-  if (by_response) {
-    rreq.vehicle_file = vm["vehicle"].as<std::string>();
-    rreq.track = vm["track"].as<std::string>();
-    request.options.reference_spectrum = ReferenceSpectrumFromArgs(vm, TrackReferenceSpectrum(rreq.track));
-    rreq.engine = vm["engine"].as<std::string>();
-    if (rreq.engine != "frf" && rreq.engine != "time" && rreq.engine != "auto")
-      throw UsageError(fmt::format("--engine {}: expected frf, time or auto", rreq.engine));
-    if (vm.count("response-band")) {
-      rreq.response_band = ResponseBandOption(vm["response-band"].as<std::string>());
-    }
-    if (vm.count("travel")) {
-      rreq.travel = TravelOption(vm["travel"].as<std::string>());
-    }
-    rreq.allowable_z_ms2 = vm["allowable-ms2"].as<double>();
-    rreq.allowable_y_ms2 = vm["allowable-lateral-ms2"].as<double>();
-    if (!(rreq.allowable_z_ms2 > 0) || !(rreq.allowable_y_ms2 > 0))
-      throw UsageError("--allowable-ms2 / --allowable-lateral-ms2: expected > 0");
+  if (vm.count("vehicle")) {
+    o.response = ResponseRequestFromArgs(vm);
+    o.request.options.reference_spectrum = ReferenceSpectrumFromArgs(vm, TrackReferenceSpectrum(o.response->track));
   } else {
-    for (const char* o : {"engine", "response-band", "travel"})
-      if (vm.count(o) && !vm[o].defaulted()) throw UsageError(fmt::format("--{} needs --vehicle", o));
+    for (const char* name : {"engine", "response-band", "travel"})
+      if (vm.count(name) && !vm[name].defaulted()) throw UsageError(fmt::format("--{} needs --vehicle", name));
   }
+  return o;
+}
 
-  store::Database db(vm["db"].as<std::string>(), store::OpenMode::kExisting);
-  const app::AnalysisPlan plan = app::MakeAnalysisPlan(db, request);
+int RunAnalyze(const std::vector<std::string>& args, Context& ctx) {
+  const AnalyzeOptions o = ParseAnalyze(args, ctx);
+  store::Database db(o.db, store::OpenMode::kExisting);
+  const app::AnalysisPlan plan = app::MakeAnalysisPlan(db, o.request);
   std::optional<app::ResponsePlan> rplan;
-  if (by_response) rplan = app::MakeResponsePlan(rreq, plan);
-  std::vector<long long> run_ids;
-  if (vm.count("all")) {
-    for (const auto& r : db.ListRuns()) run_ids.push_back(r.id);
-    // Nothing to analyse is an error: an empty database given for a full one, not a success.
-    if (run_ids.empty()) throw InputError(fmt::format("{}: no runs stored: nothing to analyse (ingest a file first)", db.path()));
-  } else {
-    run_ids = vm["run"].as<std::vector<long long>>();
-  }
+  if (o.response) rplan = app::MakeResponsePlan(*o.response, plan);
+  const std::vector<long long> run_ids = o.run_ids.empty() ? app::AllRunIds(db) : o.run_ids;
   const auto outcomes = app::ScoreRuns(db, run_ids, plan, rplan, [&](std::size_t k, std::size_t n, long long id) {
     ctx.Progress(fmt::format("[{}/{}] analysing run {}", k + 1, n, id));
   });
   ctx.ProgressDone();
   nlohmann::json report = nlohmann::json::array();
   int failures = 0;
-  for (const auto& o : outcomes) {
-    if (!o.analysis) {
+  for (const auto& run : outcomes) {
+    report.push_back(RunScoreJson(run, plan));
+    if (!run.analysis) {
       // One bad run is reported and the others are analysed; the exit status says so.
       ++failures;
-      ctx.err << fmt::format("trackwave: error: run {}: {}\n", o.run_id, o.error);
-      report.push_back({{"run_id", o.run_id}, {"error", o.error}});
-      continue;
-    }
-    const auto& result = o.analysis->result;
-    nlohmann::json fj = nlohmann::json::array();
-    for (const auto& f : result.findings) fj.push_back(FindingJson(f));
-    nlohmann::json warnings = result.warnings;
-    nlohmann::json rj;  // null without --vehicle
-    if (o.response) {
-      const auto& r = *o.response;
-      for (const auto& f : r.findings) fj.push_back(FindingJson(f));
-      for (const auto& w : r.warnings) warnings.push_back("response: " + w);
-      std::map<std::string, int> by_status;
-      int lifted = 0;
-      for (const auto& s : r.sections) {
-        ++by_status[ToString(s.status)];  // keyed by the text: JSON's key order
-        lifted += s.status == response::SectionStatus::kScored && s.wheel_lift_s > 0;
-      }
-      const nlohmann::json maxima = ResponseMaximaJson(r);
-      rj = {{"engine", r.engine}, {"vehicle", r.vehicle}, {"track", r.track},
-            {"band_m", {r.band.min_wavelength_m, r.band.max_wavelength_m}},
-            {"wheel_band_m", {r.wheel_band.min_wavelength_m, r.wheel_band.max_wavelength_m}},
-            {"wheel_processing", response::kWheelProcessing},
-            {"travel", ToString(r.travel)},
-            {"lead_in_m", r.lead_in_m}, {"settle_m", r.settle_m}, {"sections_by_status", by_status},
-            {"sections_with_wheel_lift", lifted},
-            {"max_acc_z_ms2", maxima["max_acc_z_ms2"].is_null() ? nlohmann::json() : maxima["max_acc_z_ms2"]["value"]},
-            {"maxima", maxima},
-            {"maxima_window",
-             "each maximum is taken over its section's scored window (window_m: carbody-centre chainage, the part of "
-             "the section outside every segment's lead-in, settling length and lead-out); sections inside them are "
-             "not scored"},
-            {"findings", r.findings.size()}};
-    }
-    report.push_back({{"run_id", o.run_id}, {"sections", result.section_count}, {"thresholds", plan.thresholds.label},
-                      {"threshold_rows", nlohmann::json::parse(store::AppliedThresholdsJson(result.thresholds))},
-                      {"thresholds_by_default", plan.thresholds_by_default}, {"findings", fj}, {"warnings", warnings},
-                      {"not_assessable_sections", scoring::NotAssessableSections(result.stats)},
-                      {"content", app::ContentJson(result.content)},
-                      {"response", rj}});
-    if (format == "table") {
-      const auto by_sev = app::CountBySeverity(result);
-      const std::size_t not_assessable = scoring::NotAssessableSections(result.stats);
-      ctx.out << fmt::format("run {}: {} scored against {}{}: {} findings ({} urgent, {} action, {} watch){}\n",
-                             o.run_id, ScoredSectionsText(result, plan.options.section_m), plan.thresholds.label,
-                             plan.thresholds_by_default ? ", the newest stored table (--threshold-table picks another, "
-                                                          "--no-thresholds none)"
-                                                        : "",
-                             result.findings.size(), by_sev[3], by_sev[2], by_sev[1],
-                             not_assessable ? fmt::format("; {} not assessable (long-wave score beyond the content)",
-                                                          not_assessable)
-                                            : std::string());
-      for (const auto& t : result.thresholds) ctx.out << "  " << ThresholdRowLine(t) << "\n";
-      for (const auto& f : result.findings) ctx.out << FindingLine(f) << "\n";
-      for (const auto& w : result.warnings) ctx.out << "  warning: " << w << "\n";
-      if (o.response) {
-        const auto& r = *o.response;
-        ctx.out << fmt::format("run {}: response of {} ({} engine, {} track, {} band, wheel-rail outputs {}, travel {}): "
-                               "{}, {} findings (allowable {} / {} m/s2); `trackwave sections` lists them\n",
-                               o.run_id, r.vehicle, r.engine, r.track, r.band.RoundedLabel(), r.wheel_band.RoundedLabel(),
-                               ToString(r.travel), ScoredResponseText(r), r.findings.size(),
-                               Significant(r.allowable_z_ms2), Significant(r.allowable_y_ms2));
-        for (const auto& f : r.findings) ctx.out << FindingLine(f) << "\n";
-        for (const auto& w : r.warnings) ctx.out << "  warning: " << w << "\n";
-      }
+      ctx.err << fmt::format("trackwave: error: run {}: {}\n", run.run_id, run.error);
+    } else if (o.format == present::Format::kTable) {
+      PrintRunScore(run, plan, ctx.out);
     }
   }
-  if (format == "json") ctx.out << nlohmann::json{{"database", db.path()}, {"runs", report}}.dump(2) << "\n";
+  if (o.format == present::Format::kJson) present::PrintJson(ctx.out, {{"database", db.path()}, {"runs", report}});
   return failures ? 1 : 0;
 }
 

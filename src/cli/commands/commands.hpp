@@ -9,7 +9,9 @@
 
 #include "common.hpp"
 #include "present/format.hpp"
+#include "trackwave/app/analyse.hpp"
 #include "trackwave/app/queries.hpp"
+#include "trackwave/app/response.hpp"
 
 namespace trackwave::cli {
 
@@ -33,5 +35,15 @@ struct SectionsOptions {
   present::Format format = present::Format::kTable;
 };
 SectionsOptions ParseSections(const std::vector<std::string>& args, Context& ctx);
+
+struct AnalyzeOptions {
+  std::string db;
+  std::vector<long long> run_ids;  ///< empty: --all
+  app::AnalysisRequest request;
+  std::optional<app::ResponseRequest> response;  ///< with --vehicle
+  present::Format format = present::Format::kTable;
+};
+/// Reads the track file of --track (its reference spectrum) when --vehicle is given; opens no database.
+AnalyzeOptions ParseAnalyze(const std::vector<std::string>& args, Context& ctx);
 
 }  // namespace trackwave::cli
