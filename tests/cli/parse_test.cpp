@@ -75,5 +75,23 @@ TEST(ParseCommands, AnalyzeNeedsRunsOrAllAndChecksTheVehicleOptions) {
   }
 }
 
+TEST(ParseCommands, IngestRecognisesProfilesByDefaultAndRefusesABadDate) {
+  Quiet q;
+  const auto o = ParseIngest({"a.csv", "b.csv", "--db", "x", "--line", "HSR-A"}, q.ctx);
+  EXPECT_EQ(o.files, (std::vector<std::string>{"a.csv", "b.csv"}));  // named, not read
+  EXPECT_TRUE(o.recognise);
+  EXPECT_EQ(o.overrides.at("line"), "HSR-A");
+  EXPECT_FALSE(o.align);
+  EXPECT_FALSE(ParseIngest({"a.csv", "--db", "x", "--profile", "cn-inspection-gbk"}, q.ctx).recognise);
+  try {
+    ParseIngest({"a.csv", "--db", "x", "--date", "2026-02-30"}, q.ctx);
+    FAIL() << "--date 2026-02-30 accepted";
+  } catch (const UsageError& e) {
+    EXPECT_STREQ(e.what(), "--date 2026-02-30: expected a calendar date YYYY-MM-DD");
+  }
+  EXPECT_THROW(ParseIngest({"a.csv", "--db", "x", "--speed-unit", "mph"}, q.ctx), UsageError);
+  EXPECT_THROW(ParseIngest({"--db", "x"}, q.ctx), UsageError);  // no file
+}
+
 }  // namespace
 }  // namespace trackwave::cli

@@ -10,6 +10,7 @@
 #include "common.hpp"
 #include "present/format.hpp"
 #include "trackwave/app/analyse.hpp"
+#include "trackwave/app/ingest.hpp"
 #include "trackwave/app/queries.hpp"
 #include "trackwave/app/response.hpp"
 
@@ -45,5 +46,19 @@ struct AnalyzeOptions {
 };
 /// Reads the track file of --track (its reference spectrum) when --vehicle is given; opens no database.
 AnalyzeOptions ParseAnalyze(const std::vector<std::string>& args, Context& ctx);
+
+struct IngestOptions {
+  std::string db;
+  std::vector<std::string> files;
+  io::ReaderProfile profile;  ///< --profile / --profile-file, else the default
+  bool recognise = true;      ///< neither given: each file's profile recognised from its header
+  app::MetadataOverrides overrides;
+  scoring::SpeedSource line_speed;
+  std::string reference_spectrum;
+  bool align = false;
+  present::Format format = present::Format::kTable;
+};
+/// Reads the files options name (--profile-file, --line-speeds); opens no database.
+IngestOptions ParseIngest(const std::vector<std::string>& args, Context& ctx);
 
 }  // namespace trackwave::cli
