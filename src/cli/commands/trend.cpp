@@ -7,6 +7,7 @@
 
 #include "common.hpp"
 #include "present/csv.hpp"
+#include "present/json.hpp"
 #include "present/format.hpp"
 #include "present/numbers.hpp"
 #include "trackwave/core/numbers.hpp"
@@ -55,6 +56,68 @@ nlohmann::ordered_json TrendJson(const app::TrendResult& t) {
   return {{"line", t.line}, {"track", t.track}, {"sections", sections}};
 }
 
+void PrintTrendCsv(const app::TrendResult& t, std::ostream& out) {
+  // in_fit, since_drop and notes were added after the first ten columns (docs/commands.md#trend).
+  present::CsvWriter csv(out);
+  csv.Row({"section_start_m", "section_end_m", "metric", "limit", "run_id", "date", "value", "rate_per_year",
+           "projected_date", "status", "in_fit", "since_drop", "notes"});
+  for (const auto& s : t.sections) {
+    std::string notes;
+    for (const auto& n : s.notes) notes += (notes.empty() ? "" : "; ") + n;
+    for (std::size_t k = 0; k < s.values.size(); ++k) {
+      const auto& v = s.values[k];
+      csv.Row({present::Fixed(s.section_start_m, 1), present::Fixed(s.section_end_m, 1), s.metric,
+               present::Shortest(s.limit), std::to_string(v.run_id), v.date, present::Fixed(v.value, 4),
+               present::Fixed(s.fit.rate_per_year, 4), s.fit.projected_date.value_or(""),
+               compare::ToString(s.fit.status), k >= s.fit_from ? "1" : "0", s.drop_date.value_or(""), notes});
+    }
+  }
+}
+
+// The table: by default the sections an engineer plans for (--all: every one).
+void PrintTrendTable(const app::TrendResult& t, const app::TrendRequest& req, bool all, std::ostream& out) {
+  // A table cell: "-" where there is no value (no limit, no fit); an acceleration to three
+  // significant digits (0.0512 against 0.600), millimetres to two decimals.
+  const bool acceleration = req.metric.size() > 4 && req.metric.compare(req.metric.size() - 4, 4, "_ms2") == 0;
+  auto cell = [&](double v, const char* mm_format, bool sign = false) {
+    if (!std::isfinite(v)) return std::string("-");
+    if (!acceleration) return fmt::format(fmt::runtime(mm_format), v);
+    return (sign && v > 0 ? "+" : "") + Significant(v);
+  };
+  out << fmt::format("line {} track {}: {} over {} run(s), {} sections of {:g} m (aligned chainage)\n", t.line,
+                         t.track.empty() ? "-" : t.track, req.metric, t.run_ids.size(), t.sections.size(), req.section_m);
+  out << "  section [m]              runs   latest   rate/year   limit   status         reaches limit\n";
+  std::size_t shown = 0, withheld = 0;
+  std::string why;
+  for (const auto& s : t.sections) {
+    const double latest = s.values.back().value;
+    // By default the sections an engineer plans for: at 80 % of the limit, or projected to
+    // reach it within five years of the latest run.
+    const bool soon = s.fit.status == compare::TrendStatus::kGrowing && s.fit.projected_date &&
+                      *ParseIsoDate(*s.fit.projected_date) <=
+                          *ParseIsoDate(s.values.back().date) + static_cast<long long>(5 * 365.25);
+    if (!all && !soon && !(std::isfinite(s.limit) && latest >= 0.8 * s.limit)) continue;
+    ++shown;
+    std::string reaches = s.fit.projected_date.value_or("-");
+    if (s.fit.status == compare::TrendStatus::kExceeded) reaches = "since " + reaches;
+    if (!s.fit.projection_withheld.empty()) {
+      reaches = "withheld: " + s.fit.projection_withheld;
+      ++withheld;
+    } else if (s.drop_date) {
+      reaches += " (since the drop at " + *s.drop_date + ": maintenance?)";
+    }
+    out << fmt::format("  {:>10.0f}-{:<10.0f}   {:>4}   {:>6}   {:>9}   {:>5}   {:<12}   {}\n", s.section_start_m,
+                           s.section_end_m, s.values.size(), cell(latest, "{:.2f}"), cell(s.fit.rate_per_year, "{:+.2f}", true),
+                           cell(s.limit, "{:.2f}"), compare::ToString(s.fit.status), reaches);
+    for (const auto& l : s.left_out)
+      out << fmt::format("          run {} ({}) left out: {}\n", l.run_id, l.date, l.reason);
+  }
+  if (!all) out << fmt::format("  ({} of {} sections shown; --all for every one)\n", shown, t.sections.size());
+  if (withheld > 0)
+    out << fmt::format("  A projection needs {} runs over {} days at least and a rate above {:g} standard errors.\n",
+                           compare::kMinRunsForProjection, compare::kMinSpanDaysForProjection, compare::kSignificance);
+}
+
 int RunTrend(const std::vector<std::string>& args, Context& ctx) {
   const CommandSpec spec{
       "trend", "per section, the history of a metric across runs, its degradation rate and when it reaches its limit",
@@ -83,68 +146,9 @@ int RunTrend(const std::vector<std::string>& args, Context& ctx) {
   store::Database db(vm["db"].as<std::string>(), store::OpenMode::kReadOnly);
   const auto t = app::ComputeTrend(db, req);
   for (const auto& w : t.warnings) ctx.err << "trackwave: warning: " << w << "\n";
-  if (format == "json") {
-    ctx.out << TrendJson(t).dump(2) << "\n";
-    return 0;
-  }
-  if (format == "csv") {
-    // in_fit, since_drop and notes were added after the first ten columns (docs/commands.md#trend).
-    present::CsvWriter csv(ctx.out);
-    csv.Row({"section_start_m", "section_end_m", "metric", "limit", "run_id", "date", "value", "rate_per_year",
-             "projected_date", "status", "in_fit", "since_drop", "notes"});
-    for (const auto& s : t.sections) {
-      std::string notes;
-      for (const auto& n : s.notes) notes += (notes.empty() ? "" : "; ") + n;
-      for (std::size_t k = 0; k < s.values.size(); ++k) {
-        const auto& v = s.values[k];
-        csv.Row({present::Fixed(s.section_start_m, 1), present::Fixed(s.section_end_m, 1), s.metric,
-                 present::Shortest(s.limit), std::to_string(v.run_id), v.date, present::Fixed(v.value, 4),
-                 present::Fixed(s.fit.rate_per_year, 4), s.fit.projected_date.value_or(""),
-                 compare::ToString(s.fit.status), k >= s.fit_from ? "1" : "0", s.drop_date.value_or(""), notes});
-      }
-    }
-    return 0;
-  }
-  // A table cell: "-" where there is no value (no limit, no fit); an acceleration to three
-  // significant digits (0.0512 against 0.600), millimetres to two decimals.
-  const bool acceleration = req.metric.size() > 4 && req.metric.compare(req.metric.size() - 4, 4, "_ms2") == 0;
-  auto cell = [&](double v, const char* mm_format, bool sign = false) {
-    if (!std::isfinite(v)) return std::string("-");
-    if (!acceleration) return fmt::format(fmt::runtime(mm_format), v);
-    return (sign && v > 0 ? "+" : "") + Significant(v);
-  };
-  ctx.out << fmt::format("line {} track {}: {} over {} run(s), {} sections of {:g} m (aligned chainage)\n", t.line,
-                         t.track.empty() ? "-" : t.track, req.metric, t.run_ids.size(), t.sections.size(), req.section_m);
-  ctx.out << "  section [m]              runs   latest   rate/year   limit   status         reaches limit\n";
-  std::size_t shown = 0, withheld = 0;
-  std::string why;
-  for (const auto& s : t.sections) {
-    const double latest = s.values.back().value;
-    // By default the sections an engineer plans for: at 80 % of the limit, or projected to
-    // reach it within five years of the latest run.
-    const bool soon = s.fit.status == compare::TrendStatus::kGrowing && s.fit.projected_date &&
-                      *ParseIsoDate(*s.fit.projected_date) <=
-                          *ParseIsoDate(s.values.back().date) + static_cast<long long>(5 * 365.25);
-    if (!vm.count("all") && !soon && !(std::isfinite(s.limit) && latest >= 0.8 * s.limit)) continue;
-    ++shown;
-    std::string reaches = s.fit.projected_date.value_or("-");
-    if (s.fit.status == compare::TrendStatus::kExceeded) reaches = "since " + reaches;
-    if (!s.fit.projection_withheld.empty()) {
-      reaches = "withheld: " + s.fit.projection_withheld;
-      ++withheld;
-    } else if (s.drop_date) {
-      reaches += " (since the drop at " + *s.drop_date + ": maintenance?)";
-    }
-    ctx.out << fmt::format("  {:>10.0f}-{:<10.0f}   {:>4}   {:>6}   {:>9}   {:>5}   {:<12}   {}\n", s.section_start_m,
-                           s.section_end_m, s.values.size(), cell(latest, "{:.2f}"), cell(s.fit.rate_per_year, "{:+.2f}", true),
-                           cell(s.limit, "{:.2f}"), compare::ToString(s.fit.status), reaches);
-    for (const auto& l : s.left_out)
-      ctx.out << fmt::format("          run {} ({}) left out: {}\n", l.run_id, l.date, l.reason);
-  }
-  if (!vm.count("all")) ctx.out << fmt::format("  ({} of {} sections shown; --all for every one)\n", shown, t.sections.size());
-  if (withheld > 0)
-    ctx.out << fmt::format("  A projection needs {} runs over {} days at least and a rate above {:g} standard errors.\n",
-                           compare::kMinRunsForProjection, compare::kMinSpanDaysForProjection, compare::kSignificance);
+  if (format == "json") ctx.out << TrendJson(t).dump(2) << "\n";  // ordered: the keys as the doc lists them
+  else if (format == "csv") PrintTrendCsv(t, ctx.out);
+  else PrintTrendTable(t, req, vm.count("all") > 0, ctx.out);
   return 0;
 }
 
