@@ -93,5 +93,26 @@ TEST(ParseCommands, IngestRecognisesProfilesByDefaultAndRefusesABadDate) {
   EXPECT_THROW(ParseIngest({"--db", "x"}, q.ctx), UsageError);  // no file
 }
 
+TEST(ParseCommands, BatchChecksItsDirectoriesAndJobsBeforeAnythingIsOpened) {
+  Quiet q;
+  const std::string inbox = TRACKWAVE_SOURCE_DIR "/sample_data";  // a directory that exists
+  const std::vector<std::string> base{"--inbox", inbox, "--db", "/nonexistent/x.db", "--done", "/nonexistent/done",
+                                      "--quarantine", "/nonexistent/q"};
+  const auto o = ParseBatch(base, q.ctx);
+  EXPECT_EQ(o.batch.inbox, inbox);
+  EXPECT_FALSE(o.vehicle_file);
+  EXPECT_FALSE(o.wait);
+  auto with = [&](std::vector<std::string> extra) {
+    auto args = base;
+    args.insert(args.end(), extra.begin(), extra.end());
+    return args;
+  };
+  EXPECT_EQ(ParseBatch(with({"--jobs", "3"}), q.ctx).batch.jobs, 3);
+  EXPECT_THROW(ParseBatch(with({"--jobs", "0"}), q.ctx), UsageError);
+  EXPECT_THROW(ParseBatch(with({"--no-thresholds"}), q.ctx), UsageError);  // needs --vehicle
+  EXPECT_THROW(ParseBatch({"--inbox", "/nonexistent/in", "--db", "x", "--done", "d", "--quarantine", "q"}, q.ctx),
+               UsageError);
+}
+
 }  // namespace
 }  // namespace trackwave::cli

@@ -11,7 +11,7 @@
 #include <ostream>
 #include <thread>
 
-#include "common.hpp"
+#include "commands/commands.hpp"
 #include "present/format.hpp"
 #include "trackwave/core/trace.hpp"
 #include "trackwave/app/batch.hpp"
@@ -70,10 +70,7 @@ void CheckSummaryPath(const std::string& path) {
     throw UsageError(fmt::format("--summary {}: cannot be replaced: {}", path, std::strerror(errno)));
 }
 
-}  // namespace
-
-int RunBatch(const std::vector<std::string>& args, Context& ctx) {
-  const CommandSpec spec{
+const CommandSpec kSpec{
       "batch", "process every file of an inbox: ingest, analyse, store PSDs, move to done or quarantine",
       "trackwave batch --inbox DIR --db DB --done DIR --quarantine DIR [--profile NAME | --profile-map F] "
       "[--thresholds F | --no-thresholds] [--limits F] [--line-speeds F | --line-speed-kmh V] [--vehicle V] [--report-dir DIR] [--jobs N] "
@@ -81,6 +78,49 @@ int RunBatch(const std::vector<std::string>& args, Context& ctx) {
       "[--format table|json]",
       "trackwave batch --inbox /srv/tw/inbox --db /srv/tw/track.db --done /srv/tw/done --quarantine /srv/tw/quarantine "
       "--thresholds sample_data/thresholds_paper_table3.csv --line-speed-kmh 350 --summary /srv/tw/last.json"};
+
+// The analysis plans: response scoring with --vehicle (and table scoring with the table given or
+// the newest stored one, as analyze; --no-thresholds: none); table scoring alone with a table;
+// with neither, runs stored without an analysis.
+void MakePlans(store::Database& db, BatchCommandOptions& o, Context& ctx) {
+  if (o.vehicle_file) {
+    // Response scoring; table scoring too with the table given or the newest stored one, as
+    // analyze (--no-thresholds: none).
+    o.batch.analysis = app::MakeAnalysisPlan(db, o.request);
+    app::ResponseRequest rreq;
+    rreq.vehicle_file = *o.vehicle_file;
+    o.batch.response = app::MakeResponsePlan(rreq, *o.batch.analysis);
+  } else if (o.request.thresholds_file || db.LoadThresholdTable("")) {
+    o.batch.analysis = app::MakeAnalysisPlan(db, o.request);
+  } else {
+    ctx.Info("trackwave: no threshold table given or stored: runs are stored without an analysis (give --thresholds F)");
+  }
+}
+
+// The summary after the files' lines (or the JSON), then --summary F.
+void PrintBatchSummary(const app::BatchSummary& summary, const BatchCommandOptions& o, Context& ctx) {
+  const std::string json = summary.Json();
+  if (o.format == present::Format::kJson) {
+    ctx.out << json << "\n";
+  } else {
+    const auto n = summary.Findings();
+    ctx.out << fmt::format("{} files: {} ingested, {} duplicates, {} quarantined; findings: {} urgent, {} action, {} "
+                           "watch; {:.2f} s\n",
+                           summary.files.size(), summary.Count(app::BatchStatus::kIngested),
+                           summary.Count(app::BatchStatus::kDuplicate), summary.Count(app::BatchStatus::kQuarantined),
+                           n[3], n[2], n[1], summary.seconds);
+  }
+  ctx.out.flush();
+  if (o.summary) {  // its directory was checked before the batch; a failure now is the disk's
+    OutputFile file(*o.summary);
+    file.stream() << json << "\n";
+    file.Commit();
+  }
+}
+
+}  // namespace
+
+BatchCommandOptions ParseBatch(const std::vector<std::string>& args, Context& ctx) {
   po::options_description opts("Options");
   opts.add_options()("inbox", po::value<std::string>()->required(), "directory of files to process")(
       "db", po::value<std::string>()->required(), "SQLite database (created if absent)")(
@@ -96,12 +136,13 @@ int RunBatch(const std::vector<std::string>& args, Context& ctx) {
       "wait", "wait for another batch on the same database to finish instead of exiting with status 3");
   present::AddFormatOption(opts, present::SummaryBesideFile());
   AddAnalysisOptions(opts);
-  auto vm = ParseArgs(spec, args, opts, nullptr, ctx);
+  auto vm = ParseArgs(kSpec, args, opts, nullptr, ctx);
 
   // Every option is checked before anything is opened.
-  const auto format = std::string(present::ToString(present::FormatFromArgs(vm, present::SummaryBesideFile())));
+  BatchCommandOptions o;
+  o.format = present::FormatFromArgs(vm, present::SummaryBesideFile());
   if (vm.count("profile") && vm.count("profile-map")) throw UsageError("--profile and --profile-map: give one of them");
-  app::BatchOptions options;
+  app::BatchOptions& options = o.batch;
   options.inbox = vm["inbox"].as<std::string>();
   options.done = vm["done"].as<std::string>();
   options.quarantine = vm["quarantine"].as<std::string>();
@@ -110,7 +151,7 @@ int RunBatch(const std::vector<std::string>& args, Context& ctx) {
     options.jobs = vm["jobs"].as<int>();
     if (options.jobs < 1 || options.jobs > 256) throw UsageError(fmt::format("--jobs {}: expected 1 to 256", options.jobs));
   }
-  const app::AnalysisRequest request = AnalysisRequestFromArgs(vm);
+  o.request = AnalysisRequestFromArgs(vm);
   if (vm.count("no-thresholds") && !vm.count("vehicle"))
     throw UsageError("--no-thresholds needs --vehicle (without either a table or a vehicle, batch has nothing to score)");
   if (vm.count("profile")) {
@@ -130,10 +171,19 @@ int RunBatch(const std::vector<std::string>& args, Context& ctx) {
   if (vm.count("summary")) CheckSummaryPath(vm["summary"].as<std::string>());
   if (vm.count("profile-map")) options.profile_map = app::LoadProfileMap(vm["profile-map"].as<std::string>());
 
-  const std::string db_path = vm["db"].as<std::string>();
+  o.db = vm["db"].as<std::string>();
+  if (vm.count("vehicle")) o.vehicle_file = vm["vehicle"].as<std::string>();
+  if (vm.count("summary")) o.summary = vm["summary"].as<std::string>();
+  o.wait = vm.count("wait") > 0;
+  return o;
+}
+
+int RunBatch(const std::vector<std::string>& args, Context& ctx) {
+  BatchCommandOptions o = ParseBatch(args, ctx);
+  const std::string db_path = o.db;
   std::string holder;
   std::optional<app::BatchLock> lock = app::BatchLock::TryAcquire(db_path, &holder);
-  if (!lock && vm.count("wait")) {
+  if (!lock && o.wait) {
     ctx.Info(fmt::format("trackwave: {} is locked by {}: waiting", db_path, app::BatchLock::DescribeHolder(db_path, holder)));
     lock.emplace(app::BatchLock::Acquire(db_path));
   }
@@ -144,26 +194,14 @@ int RunBatch(const std::vector<std::string>& args, Context& ctx) {
   }
 
   // The files are read while the database opens and the plans are made.
-  app::InboxPrefetch prefetch(options);
+  app::InboxPrefetch prefetch(o.batch);
   store::Database db(db_path);
   trace::Mark("database open");
-  if (vm.count("vehicle")) {
-    // Response scoring; table scoring too with the table given or the newest stored one, as
-    // analyze (--no-thresholds: none).
-    options.analysis = app::MakeAnalysisPlan(db, request);
-    app::ResponseRequest rreq;
-    rreq.vehicle_file = vm["vehicle"].as<std::string>();
-    options.response = app::MakeResponsePlan(rreq, *options.analysis);
-  } else if (request.thresholds_file || db.LoadThresholdTable("")) {
-    options.analysis = app::MakeAnalysisPlan(db, request);
-  } else {
-    ctx.Info("trackwave: no threshold table given or stored: runs are stored without an analysis (give --thresholds F)");
-  }
-
+  MakePlans(db, o, ctx);
   trace::Mark("plan made");
   // Each file's lines as soon as it is done, flushed: a batch stopped by a signal (systemd,
   // cron) leaves in its log every file it stored or moved.
-  const auto summary = app::ProcessInbox(db, options, prefetch, [&](std::size_t k, std::size_t n, const app::BatchFile& f) {
+  const auto summary = app::ProcessInbox(db, o.batch, prefetch, [&](std::size_t k, std::size_t n, const app::BatchFile& f) {
     ctx.Progress(fmt::format("[{}/{}] {}", k + 1, n, fs::path(f.file).filename().string()));
     if (f.status == app::BatchStatus::kQuarantined) {
       ctx.ProgressDone();
@@ -171,7 +209,7 @@ int RunBatch(const std::vector<std::string>& args, Context& ctx) {
     }
     if (!f.warnings.empty()) ctx.ProgressDone();
     for (const auto& w : f.warnings) ctx.err << fmt::format("trackwave: warning: {}: {}\n", f.file, w);
-    if (format == "table") {
+    if (o.format == present::Format::kTable) {
       ctx.ProgressDone();
       PrintFileLines(ctx.out, f);
     }
@@ -179,23 +217,7 @@ int RunBatch(const std::vector<std::string>& args, Context& ctx) {
     ctx.err.flush();
   });
   ctx.ProgressDone();
-  const std::string json = summary.Json();
-  if (format == "json") {
-    ctx.out << json << "\n";
-  } else {
-    const auto n = summary.Findings();
-    ctx.out << fmt::format("{} files: {} ingested, {} duplicates, {} quarantined; findings: {} urgent, {} action, {} "
-                           "watch; {:.2f} s\n",
-                           summary.files.size(), summary.Count(app::BatchStatus::kIngested),
-                           summary.Count(app::BatchStatus::kDuplicate), summary.Count(app::BatchStatus::kQuarantined),
-                           n[3], n[2], n[1], summary.seconds);
-  }
-  ctx.out.flush();
-  if (vm.count("summary")) {  // its directory was checked before the batch; a failure now is the disk's
-    OutputFile file(vm["summary"].as<std::string>());
-    file.stream() << json << "\n";
-    file.Commit();
-  }
+  PrintBatchSummary(summary, o, ctx);
   return summary.Count(app::BatchStatus::kQuarantined) ? 1 : 0;
 }
 

@@ -10,6 +10,7 @@
 #include "common.hpp"
 #include "present/format.hpp"
 #include "trackwave/app/analyse.hpp"
+#include "trackwave/app/batch.hpp"
 #include "trackwave/app/ingest.hpp"
 #include "trackwave/app/queries.hpp"
 #include "trackwave/app/response.hpp"
@@ -60,5 +61,17 @@ struct IngestOptions {
 };
 /// Reads the files options name (--profile-file, --line-speeds); opens no database.
 IngestOptions ParseIngest(const std::vector<std::string>& args, Context& ctx);
+
+struct BatchCommandOptions {
+  std::string db;
+  app::BatchOptions batch;  ///< inbox, done, quarantine, profiles, jobs; the plans are made once the database is open
+  app::AnalysisRequest request;
+  std::optional<std::string> vehicle_file;
+  std::optional<std::string> summary;  ///< --summary F.json
+  bool wait = false;
+  present::Format format = present::Format::kTable;
+};
+/// Checks the directories and --summary's, reads --profile-map; opens no database.
+BatchCommandOptions ParseBatch(const std::vector<std::string>& args, Context& ctx);
 
 }  // namespace trackwave::cli
