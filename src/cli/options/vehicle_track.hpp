@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Options shared by the vehicle-track commands (modal, response, simulate, thresholds): number
-// lists, vehicle and track files, direction. Private to the CLI.
+// lists, vehicle and track files, direction.
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -30,8 +30,5 @@ struct TrackChoice {
 TrackChoice ApplyTrack(const std::string& track, vtsdm::SimulationOptions& so);
 
 vtsdm::Direction ParseDirection(const std::string& direction);
-
-/// km/h back from m/s, without the round-off of the round trip (350.00000000000006).
-double Kmh(double speed_ms);
 
 }  // namespace trackwave::cli
