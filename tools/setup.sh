@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Installs the Debian packages trackwave needs (only those missing), then configures and
 # builds in build/. Idempotent: a second run installs nothing and rebuilds only what changed.
 set -euo pipefail
@@ -12,6 +13,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libssl-dev
   python3-numpy python3-scipy python3-pandas
   chromium fonts-dejavu-core
+  dpkg-dev groff-base man-db systemd
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # The presentation layer (present/): CSV, tables, JSON and --format, used by every command.
 add_library(trackwave_cli_present STATIC present/csv.cpp present/numbers.cpp present/table.cpp present/json.cpp
   present/format.cpp)
