@@ -6,6 +6,8 @@
 
 #include "trackwave/core/error.hpp"
 #include "trackwave/core/units.hpp"
+#include "trackwave/vtsdm/frequency_response.hpp"
+#include "trackwave/vtsdm/track.hpp"
 
 namespace trackwave::app {
 
@@ -25,10 +27,11 @@ std::vector<FrequencyResponsePoint> ComputeFrequencyResponse(const vtsdm::Vehicl
   const std::vector<std::complex<double>> receptance =
       request.flexible_track ? vtsdm::RailReceptance(request.track, frequencies)
                              : std::vector<std::complex<double>>(frequencies.size(), std::complex<double>(0, 0));
+  const vtsdm::AssembledVehicle assembled(vehicle);  // once for every speed and wavelength
   for (std::size_t n = 0; n < points.size(); ++n) {
     auto& p = points[n];
-    p.acc_ms2_per_m = lateral ? vtsdm::LateralAccelerationPerAmplitude(vehicle, p.speed_ms, p.wavelength_m, request.point)
-                              : vtsdm::VerticalAccelerationPerAmplitude(vehicle, p.speed_ms, p.wavelength_m,
+    p.acc_ms2_per_m = lateral ? vtsdm::LateralAccelerationPerAmplitude(assembled, p.speed_ms, p.wavelength_m, request.point)
+                              : vtsdm::VerticalAccelerationPerAmplitude(assembled, p.speed_ms, p.wavelength_m,
                                                                         request.point, receptance[n]);
   }
   return points;

@@ -5,6 +5,8 @@
 
 #include <utility>
 
+#include "trackwave/vtsdm/frequency_response.hpp"
+
 namespace trackwave::app {
 
 std::vector<vtsdm::CarbodyPoint> AboveBogieSensors(const vtsdm::VehicleParameters& vehicle) {
@@ -30,11 +32,12 @@ SineRun SimulateSineRun(const vtsdm::VehicleParameters& vehicle, SineRequest req
   so.sensors = AboveBogieSensors(vehicle);
   if (!so.on_sample) so.on_sample = [](const vtsdm::SimulationSample&) {};
   SineRun run;
-  run.result = vtsdm::SimulateSine(vehicle, sine, so);
+  const vtsdm::AssembledVehicle assembled(vehicle);  // once for the run and its steady check
+  run.result = vtsdm::SimulateSine(assembled, sine, so);
   const double per_amplitude =  // [m/s^2 per m]
       sine.direction == vtsdm::Direction::kLateral
-          ? vtsdm::LateralAccelerationPerAmplitude(vehicle, so.speed_ms, sine.wavelength_m)
-          : vtsdm::VerticalAccelerationPerAmplitude(vehicle, so.speed_ms, sine.wavelength_m);
+          ? vtsdm::LateralAccelerationPerAmplitude(assembled, so.speed_ms, sine.wavelength_m)
+          : vtsdm::VerticalAccelerationPerAmplitude(assembled, so.speed_ms, sine.wavelength_m);
   run.steady_acc_ms2 = sine.amplitude_m * per_amplitude;
   if (auto w = ShortSineWarning(vehicle, sine, run.steady_acc_ms2, run.result.max_carbody_acc_ms2))
     run.warnings.push_back(std::move(*w));

@@ -10,6 +10,7 @@
 #include "trackwave/app/simulate.hpp"
 #include "trackwave/core/error.hpp"
 #include "trackwave/core/units.hpp"
+#include "trackwave/vtsdm/frequency_response.hpp"
 
 namespace trackwave::app {
 namespace {
@@ -114,8 +115,8 @@ TEST(SimulateSineRun, RecordsTheSensorsAndComparesWithTheSteadyState) {
   EXPECT_EQ(run.result.status, RunStatus::kOk);
   EXPECT_GT(samples, 100u);
   EXPECT_EQ(with_sensors, samples);
-  EXPECT_DOUBLE_EQ(run.steady_acc_ms2, units::MmToM(2) * vtsdm::VerticalAccelerationPerAmplitude(
-                                                            Crh380(), units::KmhToMs(350), 110));
+  EXPECT_DOUBLE_EQ(run.steady_acc_ms2, units::MmToM(2) * vtsdm::VerticalAccelerationPerAmplitude(vtsdm::AssembledVehicle(
+                                                            Crh380()), units::KmhToMs(350), 110));
   ASSERT_EQ(run.warnings.size(), 1u);  // 3 waves: the short-sine check
   EXPECT_EQ(run.run_from_m, -request.options.lead_in_m);
   EXPECT_EQ(run.run_to_m, 330);
@@ -130,7 +131,7 @@ TEST(ComputeFrequencyResponse, EverySpeedThenEveryWavelength) {
   EXPECT_EQ(SpeedKmh(points[3].speed_ms), 350);
   EXPECT_EQ(points[4].wavelength_m, 110);
   EXPECT_DOUBLE_EQ(points[4].frequency_hz, units::KmhToMs(350) / 110);
-  EXPECT_DOUBLE_EQ(points[4].acc_ms2_per_m, vtsdm::VerticalAccelerationPerAmplitude(Crh380(), units::KmhToMs(350), 110));
+  EXPECT_DOUBLE_EQ(points[4].acc_ms2_per_m, vtsdm::VerticalAccelerationPerAmplitude(vtsdm::AssembledVehicle(Crh380()), units::KmhToMs(350), 110));
   request.flexible_track = true;
   const auto flexible = ComputeFrequencyResponse(Crh380(), request);
   EXPECT_NE(flexible[4].acc_ms2_per_m, points[4].acc_ms2_per_m);  // the rails' receptance counts

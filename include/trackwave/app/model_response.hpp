@@ -5,8 +5,9 @@
 /// rails, or vertically the track's receptance under each wheel).
 #include <vector>
 
-#include "trackwave/vtsdm/dynamics.hpp"
+#include "trackwave/vtsdm/carbody.hpp"
 #include "trackwave/vtsdm/track.hpp"
+#include "trackwave/vtsdm/vehicle.hpp"
 
 namespace trackwave::app {
 

@@ -12,7 +12,7 @@
 
 #include "trackwave/core/record.hpp"
 #include "trackwave/response/simulate.hpp"
-#include "trackwave/vtsdm/dynamics.hpp"
+#include "trackwave/vtsdm/simulation.hpp"
 #include "trackwave/vtsdm/run_status.hpp"
 
 namespace trackwave::app {

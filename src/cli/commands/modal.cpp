@@ -9,6 +9,7 @@
 #include "common.hpp"
 #include "options/vehicle_track.hpp"
 #include "present/json.hpp"
+#include "trackwave/vtsdm/modal.hpp"
 
 namespace trackwave::cli {
 
@@ -52,7 +53,7 @@ ModalOptions ParseModal(const std::vector<std::string>& args, Context& ctx) {
 int RunModal(const std::vector<std::string>& args, Context& ctx) {
   const ModalOptions o = ParseModal(args, ctx);
   const auto vehicle = LoadVehicle(o.vehicle_file);
-  PresentModes(vehicle, vtsdm::ModalAnalysis(vehicle.params), o.format, ctx.out);
+  PresentModes(vehicle, vtsdm::ModalAnalysis(vtsdm::AssembledVehicle(vehicle.params)), o.format, ctx.out);
   return 0;
 }
 

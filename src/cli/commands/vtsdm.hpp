@@ -12,7 +12,7 @@
 #include "present/format.hpp"
 #include "trackwave/io/profile.hpp"
 #include "trackwave/response/input.hpp"
-#include "trackwave/vtsdm/dynamics.hpp"
+#include "trackwave/vtsdm/simulation.hpp"
 #include "trackwave/vtsdm/thresholds.hpp"
 
 namespace trackwave::cli {
