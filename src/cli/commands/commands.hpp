@@ -9,7 +9,11 @@
 
 #include "common.hpp"
 #include "present/format.hpp"
+#include "trackwave/app/analyse.hpp"
+#include "trackwave/app/batch.hpp"
+#include "trackwave/app/ingest.hpp"
 #include "trackwave/app/queries.hpp"
+#include "trackwave/app/response.hpp"
 
 namespace trackwave::cli {
 
@@ -33,5 +37,41 @@ struct SectionsOptions {
   present::Format format = present::Format::kTable;
 };
 SectionsOptions ParseSections(const std::vector<std::string>& args, Context& ctx);
+
+struct AnalyzeOptions {
+  std::string db;
+  std::vector<long long> run_ids;  ///< empty: --all
+  app::AnalysisRequest request;
+  std::optional<app::ResponseRequest> response;  ///< with --vehicle
+  present::Format format = present::Format::kTable;
+};
+/// Reads the track file of --track (its reference spectrum) when --vehicle is given; opens no database.
+AnalyzeOptions ParseAnalyze(const std::vector<std::string>& args, Context& ctx);
+
+struct IngestOptions {
+  std::string db;
+  std::vector<std::string> files;
+  io::ReaderProfile profile;  ///< --profile / --profile-file, else the default
+  bool recognise = true;      ///< neither given: each file's profile recognised from its header
+  app::MetadataOverrides overrides;
+  scoring::SpeedSource line_speed;
+  std::string reference_spectrum;
+  bool align = false;
+  present::Format format = present::Format::kTable;
+};
+/// Reads the files options name (--profile-file, --line-speeds); opens no database.
+IngestOptions ParseIngest(const std::vector<std::string>& args, Context& ctx);
+
+struct BatchCommandOptions {
+  std::string db;
+  app::BatchOptions batch;  ///< inbox, done, quarantine, profiles, jobs; the plans are made once the database is open
+  app::AnalysisRequest request;
+  std::optional<std::string> vehicle_file;
+  std::optional<std::string> summary;  ///< --summary F.json
+  bool wait = false;
+  present::Format format = present::Format::kTable;
+};
+/// Checks the directories and --summary's, reads --profile-map; opens no database.
+BatchCommandOptions ParseBatch(const std::vector<std::string>& args, Context& ctx);
 
 }  // namespace trackwave::cli
