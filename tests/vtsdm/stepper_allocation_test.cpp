@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The time-domain steppers allocate nothing per step (issue 7 section 4): the global operator
+// The time-domain steppers allocate nothing per step: the global operator
 // new of this test binary counts every heap allocation, and a stretch of steps on the flexible
 // track (windows shifting as the vehicle advances) and on rigid rails must make none.
 #include <gtest/gtest.h>
