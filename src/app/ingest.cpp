@@ -289,7 +289,13 @@ IngestOutcome IngestFile(store::Database& db, const std::string& path, const io:
   }
   trace::Mark("file parsed");
   if (auto existing = db.FindRunByHash(sha)) return IngestDuplicate(db, path, *existing, overrides);
-  return StoreRun(db, PrepareParsedRun(path, profile, overrides, std::move(*table), sha, line_speed, reference_spectrum));
+  PreparedRun run = PrepareParsedRun(path, profile, overrides, std::move(*table), sha, line_speed, reference_spectrum);
+  // The run and its content rows in one transaction: a run stored without them would stay so,
+  // since a second ingest of the file finds it stored.
+  store::WriteTransaction tx(db);
+  IngestOutcome out = StoreRun(db, std::move(run));
+  tx.Commit();
+  return out;
 }
 
 }  // namespace trackwave::app

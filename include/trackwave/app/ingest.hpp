@@ -96,7 +96,8 @@ IngestOutcome StoreRun(store::Database& db, PreparedRun run);
 IngestOutcome StorePreparedRun(store::Database& db, const PreparedRun& run);
 
 /// Ingests one file, read once: parsed and hashed in one pass. A file whose content hash is
-/// stored is a duplicate (nothing built or added), also when `profile` cannot parse it.
+/// stored is a duplicate (nothing built or added), also when `profile` cannot parse it. A new
+/// run is stored with its content rows in one transaction: must not be called inside one.
 IngestOutcome IngestFile(store::Database& db, const std::string& path, const io::ReaderProfile& profile,
                          const MetadataOverrides& overrides = {}, const scoring::SpeedSource& line_speed = {},
                          const std::string& reference_spectrum = scoring::AnalysisOptions::kDefaultReferenceSpectrum);
