@@ -261,7 +261,9 @@ TEST_F(OutputPlausibility, ADropoutOfTheLevelOverADefectIsNeitherValidNorOk) {
       EXPECT_EQ(s["response"]["status"], "no_data") << s.dump();
       ++checked;
     }
-    if (start == 103600) EXPECT_EQ(s["valid_fraction"], 1.0) << s.dump();
+    if (start == 103600) {
+      EXPECT_EQ(s["valid_fraction"], 1.0) << s.dump();
+    }
   }
   EXPECT_EQ(checked, 2);
   ASSERT_EQ(Run("report --db " + Db() + " --run 1 --out " + (dir_ / "r.html").string()).status, 0);
