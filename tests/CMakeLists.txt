@@ -104,6 +104,10 @@ add_test(NAME Shape.TheLongFunctionCheckerFindsEachLongFunction
 set_tests_properties(Shape.TheLongFunctionCheckerFindsEachLongFunction PROPERTIES
   PASS_REGULAR_EXPRESSION "^tests/data/long_functions/sample.cpp:447: LongTemplate \\(90 lines\\)\ntests/data/long_functions/sample.cpp:173: LongInline \\(84 lines\\)\ntests/data/long_functions/sample.cpp:260: Widget::Widget \\(82 lines\\)\ntests/data/long_functions/sample.cpp:8: LongPlain \\(81 lines\\)\n$"
   FAIL_REGULAR_EXPRESSION "Short")
+# The sample data generator reproduces sample_data/ byte for byte; its usage errors exit 2.
+add_test(NAME SampleData.TheGeneratorWritesTheBundledFilesAndRefusesBadArguments
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/sample_data_test.py $<TARGET_FILE:make_sample_data> ${PROJECT_SOURCE_DIR}
+  WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
 # Output plausibility: what analyze, sections and report say about a run.
 trackwave_test(output_plausibility_test SOURCES cli/output_plausibility_test.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(output_plausibility_test trackwave)

@@ -10,9 +10,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -23,6 +27,14 @@
 namespace {
 
 using trackwave::units::kPi;
+
+// A file opened for writing, or a message naming it and why it cannot be written.
+std::ofstream Create(const std::string& path) {
+  std::ofstream f(path, std::ios::binary);
+  if (!f) throw std::runtime_error(fmt::format("cannot write {}: {}", path, std::strerror(errno)));
+  f.exceptions(std::ios::badbit | std::ios::failbit);  // a full disk ends the run with a message too
+  return f;
+}
 using trackwave::units::MToMm;
 
 constexpr std::uint64_t kSeed = 20261213;
@@ -84,7 +96,7 @@ void WriteBritish(const std::string& path) {
                                                 1.0 / level.max_wavelength_m, 1.0 / level.min_wavelength_m, seed);
   };
   const auto left = draw(kSeed + 200), right = draw(kSeed + 201);
-  std::ofstream f(path, std::ios::binary);
+  std::ofstream f = Create(path);
   f << "ELR: ECM1\tTrack Id: 2100\tStart Eighth: 100/0\tEnd Eighth: 101/2\tDate(DD/MM/YYYY): 31/08/2026\r\n\r\n"
        "Locn\tLocn\tLocn\tTwist1\tTwist2\tAligMS\tAligML\tTopML\tCrosslevel\tGauge\tTopRS\tTopLS\tVelocity\t"
        "Gradient\tCant Def\tCurvature\tLatitude\tLongitude\r\n"
@@ -159,7 +171,7 @@ void WriteCit(const std::string& path, const std::vector<double>& chainage, cons
       for (int k = 0; k < 2; ++k) b += static_cast<char>(((raw >> (8 * k)) & 0xFF) ^ 0x80);
     }
   }
-  std::ofstream(path, std::ios::binary) << b;
+  Create(path) << b;
 }
 
 }  // namespace
@@ -172,7 +184,7 @@ void WriteViaduct(const std::string& path) {
   std::vector<double> ll_l, ll_r, al_l, al_r;
   Pair("cn-ballastless-level", n, kSeed + 20, ll_l, ll_r);
   Pair("cn-ballastless-alignment", n, kSeed + 30, al_l, al_r);
-  std::ofstream f(path, std::ios::binary);
+  std::ofstream f = Create(path);
   f << "# line: HSR-B\n# track: up\n# direction: increasing\n# date: 2026-11-22\n"
        "# vehicle: synthetic inspection car\n# measurement_system: inertial (synthetic, trackwave make_sample_data)\n"
        "# wavelength_min_m: 1.5\n# wavelength_max_m: 200\n"
@@ -187,14 +199,39 @@ void WriteViaduct(const std::string& path) {
   }
 }
 
-int main(int argc, char** argv) {
-  const bool plain = argc == 4 && std::string(argv[1]) == "--plain";
-  if (argc != 2 && !plain) {
-    std::cerr << "usage: make_sample_data OUTPUT_DIR | make_sample_data --plain FILE LENGTH_M\n";
+constexpr const char* kUsage =
+    "usage: make_sample_data OUTPUT_DIR                 the sample data, into an existing folder\n"
+    "       make_sample_data --plain FILE LENGTH_M      one fault-free record of LENGTH_M metres\n";
+
+// The record length of `--plain` [m], or a message naming the value and what was expected.
+double ParseLength(const std::string& text) {
+  std::size_t used = 0;
+  double length = 0;
+  try {
+    length = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || !(length >= 1 && length <= 1e7))
+    throw std::invalid_argument(fmt::format("LENGTH_M = \"{}\": expected a length in metres from 1 to 1e7", text));
+  return length;
+}
+
+int Run(int argc, char** argv) {
+  const std::string first = argc > 1 ? argv[1] : "";
+  if (argc == 2 && (first == "--help" || first == "-h")) {
+    std::cout << kUsage;
+    return 0;
+  }
+  const bool plain = argc == 4 && first == "--plain";
+  if ((argc != 2 && !plain) || (!plain && first.rfind('-', 0) == 0)) {
+    std::cerr << kUsage;
     return 2;
   }
-  const std::string dir = plain ? "" : argv[1];
-  const double length = plain ? std::stod(argv[3]) : kLength;
+  const std::string dir = plain ? "" : first;
+  if (!plain && !std::filesystem::is_directory(dir))
+    throw std::invalid_argument(fmt::format("OUTPUT_DIR = \"{}\": expected an existing folder", dir));
+  const double length = plain ? ParseLength(argv[3]) : kLength;
   const auto n = static_cast<std::size_t>(length / kSpacing) + 1;
   std::vector<double> ll_l, ll_r, al_l, al_r;
   Pair("cn-ballastless-level", n, kSeed, ll_l, ll_r);
@@ -215,7 +252,7 @@ int main(int argc, char** argv) {
 
   // 1. Canonical trackwave-csv, running with the kilometres.
   {
-    std::ofstream f(plain ? std::string(argv[2]) : dir + "/line_a_up.csv", std::ios::binary);
+    std::ofstream f = Create(plain ? std::string(argv[2]) : dir + "/line_a_up.csv");
     f << "# line: HSR-A\n# track: up\n# direction: increasing\n# date: 2026-11-20\n"
          "# vehicle: synthetic inspection car\n# measurement_system: inertial (synthetic, trackwave make_sample_data)\n"
          "# wavelength_min_m: 1.5\n# wavelength_max_m: 200\n"
@@ -252,7 +289,7 @@ int main(int argc, char** argv) {
                           MToMm(ll_r[i]), MToMm(ll_l[i]), MToMm(-al_r[i]), MToMm(-al_l[i]), MToMm(al_l[i] - al_r[i]),
                           MToMm(cross_vehicle), MToMm(cross_vehicle - cross_prev), 300.0, event[0] ? 1 : 0, event);
     }
-    std::ofstream f(dir + "/line_a_down_cn_gbk.csv", std::ios::binary);
+    std::ofstream f = Create(dir + "/line_a_down_cn_gbk.csv");
     f << Utf8ToGbk(text);
   }
   // 3. A month later, the same car on the same track: its odometer 13 m ahead and reading 0.05 %
@@ -277,7 +314,7 @@ int main(int argc, char** argv) {
       return v[i] + (t - static_cast<double>(i)) * (v[i + 1] - v[i]);
     };
     trackwave::dsp::GaussianSource noise(kSeed + 99);
-    std::ofstream f(dir + "/line_a_up_20261218.csv", std::ios::binary);
+    std::ofstream f = Create(dir + "/line_a_up_20261218.csv");
     f << "# line: HSR-A\n# track: up\n# direction: increasing\n"
          "# vehicle: synthetic inspection car\n# measurement_system: inertial (synthetic, trackwave make_sample_data)\n"
          "# wavelength_min_m: 1.5\n# wavelength_max_m: 200\n"
@@ -296,7 +333,7 @@ int main(int argc, char** argv) {
   // 30.6 N 114.3 E heading 30 degrees east of north, straight for 4 km, a right-hand curve of
   // 8000 m radius over 20 degrees, then straight; a point every 100 m.
   {
-    std::ofstream f(dir + "/line_a_coordinates.csv", std::ios::binary);
+    std::ofstream f = Create(dir + "/line_a_coordinates.csv");
     f << "# line: HSR-A (a generated alignment for the sample data, not a real line)\n"
          "chainage_m,latitude,longitude\n";
     constexpr double kEarthRadius = 6371008.8, kLat0 = 30.6, kLon0 = 114.3, kRadius = 8000, kCurveStart = 104000;
@@ -321,4 +358,16 @@ int main(int argc, char** argv) {
             << "/line_a_up_20261218.csv, " << dir << "/line_a_coordinates.csv, " << dir << "/ecm1_2100_uk_ascii.txt, "
             << dir << "/line_a_down_cit_v3.cit and " << dir << "/line_b_viaduct.csv\n";
   return 0;
+}
+
+int main(int argc, char** argv) {
+  try {
+    return Run(argc, argv);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "make_sample_data: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "make_sample_data: " << e.what() << "\n";
+    return 1;
+  }
 }

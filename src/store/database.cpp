@@ -15,6 +15,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <ctime>
 #include <limits>
 #include <map>
@@ -174,6 +175,23 @@ bool HasTrackwaveSchema(SQLite::Database& db, const std::vector<std::string>& ta
   return has("runs") && db.execAndGet("PRAGMA main.user_version").getInt() > 0;
 }
 
+// A file that holds bytes but does not begin with SQLite's header ("SQLite format 3" and a NUL)
+// is no database. SQLite itself opens a file shorter than its header as an empty database, which a
+// creating command would then overwrite: a 1-byte text file, for one. Refused without a change
+// (and without quoting what it holds).
+void RefuseANonSqliteFile(const std::string& path) {
+  static constexpr char kHeader[] = "SQLite format 3";  // with its NUL: 16 bytes
+  std::ifstream f(path, std::ios::binary);
+  char head[sizeof kHeader] = {};
+  f.read(head, sizeof head);
+  const auto got = static_cast<std::size_t>(f.gcount());
+  if (got > 0 && std::memcmp(head, kHeader, got) != 0)
+    throw StorageError(fmt::format("{}: not a trackwave database: it is not an SQLite file (its first bytes are not "
+                                   "SQLite's header); trackwave leaves it as it is: give a trackwave database or a "
+                                   "new file name",
+                                   path));
+}
+
 }  // namespace
 
 void detail::RefuseForeignDatabase(SQLite::Database& db, const std::string& path, bool empty_is_new) {
@@ -206,6 +224,7 @@ Database::Database(const std::string& path, OpenMode mode) : path_(path) {
     // A FIFO would block SQLite's first read for ever; a device or a directory is no database.
     if (const std::string why = exists ? io::WhyNotARegularFile(path) : ""; !why.empty())
       throw StorageError(fmt::format("{}: {}: expected a database file", path, why));
+    if (exists) RefuseANonSqliteFile(path);
     if (read_only) {
       // Readers never create, migrate or change a database.
       db_ = OpenReadOnly(path, busy_ms);

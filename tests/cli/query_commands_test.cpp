@@ -123,8 +123,10 @@ TEST_F(QueryCommands, AnotherProgramsDatabaseIsRefusedAndLeftAsItWas) {
           " --quarantine " + (dir_ / "q").string() + scoring,
   };
   for (const auto& c : commands) {
-    const auto r = Run(c);
+    const auto r = Run(c, "TRACKWAVE_TRACE=1 ");
     EXPECT_EQ(r.status, 1) << c << "\n" << r.out << r.err;
+    // thresholds names the database before its sweep, which can take minutes, not after it.
+    EXPECT_EQ(r.err.find("thresholds: sweep begun"), std::string::npos) << c << "\n" << r.err;
     EXPECT_NE(r.err.find(other + ": not a trackwave database: it is another program's SQLite database (1 table: "
                                  "users)"),
               std::string::npos)
@@ -149,6 +151,39 @@ TEST_F(QueryCommands, AnEmptyFileIsANewDatabaseOnlyForTheCommandsThatCreateOne) 
   }
   ASSERT_EQ(Run("ingest sample_data/line_a_up.csv --db " + db).status, 0);
   EXPECT_EQ(Run("runs --db " + db).status, 0);
+}
+
+// A file with bytes that are not SQLite's header is refused by every command and left as it was:
+// SQLite alone opens a file shorter than its header (one letter) as an empty database, which a
+// creating command would overwrite.
+TEST_F(QueryCommands, AFileThatIsNotSqliteIsRefusedAndLeftAsItWas) {
+  fs::create_directories(dir_ / "inbox");
+  fs::copy_file(fs::path(TRACKWAVE_SOURCE_DIR) / "sample_data" / "line_a_up.csv", dir_ / "inbox" / "a.csv");
+  ASSERT_EQ(Run("ingest sample_data/line_a_up.csv --db " + Db("good.db")).status, 0);
+  for (const std::string content : {"x", "notes\n", "SQLite format 2\n"}) {
+    const std::string db = Db("text.db");
+    { std::ofstream(db, std::ios::binary) << content; }
+    const std::vector<std::string> commands = {
+        "ingest sample_data/line_a_up.csv --db " + db,
+        "thresholds --vehicle sample_data/vehicles/crh380.toml --speeds 350 --wavelengths 100:120:10 --db " + db,
+        "merge --into " + db + " " + Db("good.db"),
+        "merge --into " + Db("n.db") + " " + db,
+        "batch --inbox " + (dir_ / "inbox").string() + " --db " + db + " --done " + (dir_ / "done").string() +
+            " --quarantine " + (dir_ / "q").string() + " --thresholds sample_data/thresholds_paper_table3.csv",
+        "runs --db " + db,
+        "analyze --db " + db + " --all --line-speed-kmh 350",
+    };
+    for (const auto& c : commands) {
+      const auto r = Run(c);
+      EXPECT_EQ(r.status, 1) << c << "\n" << r.err;
+      EXPECT_NE(r.err.find(db + ": not a trackwave database: it is not an SQLite file"), std::string::npos)
+          << c << "\n" << r.err;
+      EXPECT_EQ(trackwave::testing::SlurpFile(db), content) << c;
+      EXPECT_FALSE(fs::exists(db + "-wal")) << c;
+      EXPECT_FALSE(fs::exists(Db("n.db"))) << c;
+    }
+  }
+  EXPECT_TRUE(fs::exists(dir_ / "inbox" / "a.csv"));  // the batch moved nothing
 }
 
 // A failed ingest or merge leaves no new database behind; an existing one keeps its runs.

@@ -14,6 +14,7 @@
 #include "trackwave/app/lock.hpp"
 #include "trackwave/app/thresholds.hpp"
 #include "trackwave/core/error.hpp"
+#include "trackwave/core/trace.hpp"
 #include "trackwave/core/units.hpp"
 #include "trackwave/store/database.hpp"
 
@@ -164,7 +165,12 @@ int RunThresholds(const std::vector<std::string>& args, Context& ctx) {
   if (auto why = o.Validate(); !why.empty()) throw UsageError("thresholds: " + why);
   std::vector<params::LoadedVehicle> vehicles;
   for (const auto& path : t.vehicle_files) vehicles.push_back(LoadVehicle(path));
+  if (t.db) {  // a database that cannot be written is named now, not after a sweep of minutes
+    const app::BatchLock lock = app::BatchLock::ForWriter(*t.db, "thresholds");
+    const store::Database check(*t.db);
+  }
 
+  trace::Mark("thresholds: sweep begun");
   const app::ThresholdTables tables = Compute(vehicles, o, ctx);
   ThresholdReport report{t, track_label, GridsJson(t, track_label), {{"vehicles", nlohmann::json::array()}, {"track", track.json}}};
   std::vector<nlohmann::json> vehicle_json;
