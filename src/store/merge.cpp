@@ -131,6 +131,8 @@ std::vector<TableColumn> RunChildTables(SQLite::Database& db, std::vector<std::s
                                             "response_series",
                                             "section_quality",
                                             "section_tqi",
+                                            "plans",
+                                            "plan_rows",
                                             "schema_migrations"};  // the same in both: checked first
   SQLite::Statement q(db, "SELECT name FROM src.sqlite_master WHERE type = 'table' AND name NOT LIKE 'sqlite_%'");
   std::vector<std::string> tables;
@@ -200,16 +202,10 @@ void CopyAnalysis(const RunCopy& c, const SQLite::Statement& a, const std::strin
 }
 
 // Copies the source run `id` (not present here) with all that hangs off it; returns its id here.
-// A planned run (db/027) keeps its mark: its source run (an earlier id) as it is here; the plan
-// applied is not merged (plans are not), so its id is not kept.
-long long CopyRun(const RunCopy& c, long long id, const IdMap& runs) {
+// A planned run's marks (db/027) are set by LinkPlannedRuns, once its runs and plan are here.
+long long CopyRun(const RunCopy& c, long long id) {
   SQLite::Database& db = c.db;
-  SQLite::Statement from(db, "SELECT planned_from_run FROM src.runs WHERE id = ?");
-  from.bind(1, static_cast<int64_t>(id));
-  from.executeStep();
-  const auto source =
-      from.getColumn(0).isNull() ? std::nullopt : std::optional<long long>(runs.at(from.getColumn(0).getInt64()));
-  db.exec(CopySql(db, "runs", {{"planned_from_run", SqlOr(source)}, {"plan_id", "NULL"}}, "s.id = " + Sql(id)));
+  db.exec(CopySql(db, "runs", {{"planned_from_run", "NULL"}, {"plan_id", "NULL"}}, "s.id = " + Sql(id)));
   const long long run = db.getLastInsertRowid();
   const std::string run_sql = Sql(run);
   db.exec(CopySql(db, "repairs", {{"run_id", run_sql}}, "s.run_id = " + Sql(id)));
@@ -247,6 +243,77 @@ void CopyAlignments(SQLite::Database& db, const std::vector<long long>& added, c
                     {{"run_id", run_sql}, {"reference_run_id", Sql(*ref)}, {"root_run_id", Sql(*root)}},
                     "s.run_id = " + Sql(id)));
     db.exec(CopySql(db, "alignment_points", {{"run_id", run_sql}}, "s.run_id = " + Sql(id)));
+  }
+}
+
+// The plans here (db/026) the same as source plan :source of run :run here, oldest first: every
+// column but the id and the run equal (columns of later migrations too), and the same rows.
+std::string SamePlansSql(SQLite::Database& db) {
+  std::string same, rows;
+  for (const auto& c : Columns(db, "main", "plans"))
+    if (c.name != "id" && c.name != "run_id") same += fmt::format(" AND t.\"{0}\" IS s.\"{0}\"", c.name);
+  for (const auto& c : Columns(db, "main", "plan_rows"))
+    if (c.name != "plan_id") rows += (rows.empty() ? "\"" : ", \"") + c.name + "\"";
+  const std::string of_source = fmt::format("SELECT {} FROM src.plan_rows WHERE plan_id = s.id", rows),
+                    of_here = fmt::format("SELECT {} FROM main.plan_rows WHERE plan_id = t.id", rows);
+  return fmt::format(
+      "SELECT t.id FROM main.plans t, src.plans s WHERE s.id = :source AND t.run_id = :run{} "
+      "AND NOT EXISTS ({} EXCEPT {}) AND NOT EXISTS ({} EXCEPT {}) ORDER BY t.id",
+      same, of_source, of_here, of_here, of_source);
+}
+
+// The plans of every source run with their rows, under the run's id here; returns every source
+// plan's id here. A plan here the same as a source plan stands for it and is not copied; each
+// stands for one source plan only, so that two equal plans of one source stay two.
+IdMap MergePlans(SQLite::Database& db, const IdMap& runs, const std::string& source_path, MergeCounts& n) {
+  IdMap out;
+  std::set<long long> standing;  // plans here that stand for a source plan
+  SQLite::Statement same(db, SamePlansSql(db));
+  SQLite::Statement q(db, "SELECT id, run_id FROM src.plans ORDER BY id");
+  while (q.executeStep()) {
+    const long long id = q.getColumn(0).getInt64(), source_run = q.getColumn(1).getInt64();
+    const auto run = runs.find(source_run);
+    if (run == runs.end())
+      throw InputError(fmt::format("{}: plan {} is of run {}, which it does not hold", source_path, id, source_run));
+    same.bind(":source", static_cast<int64_t>(id));
+    same.bind(":run", static_cast<int64_t>(run->second));
+    std::optional<long long> here;
+    while (!here && same.executeStep())
+      if (!standing.count(same.getColumn(0).getInt64())) here = same.getColumn(0).getInt64();
+    same.reset();
+    if (here) {
+      ++n.plans_present;
+    } else {
+      db.exec(CopySql(db, "plans", {{"run_id", Sql(run->second)}}, "s.id = " + Sql(id)));
+      here = db.getLastInsertRowid();
+      db.exec(CopySql(db, "plan_rows", {{"plan_id", Sql(*here)}}, "s.plan_id = " + Sql(id)));
+      ++n.plans_added;
+    }
+    standing.insert(*here);
+    out[id] = *here;
+  }
+  return out;
+}
+
+// A planned run (db/027) refers to its measured run and its plan, which may come later in the
+// source: marked once every run and plan has its id here. A copied run gets both (a plan that
+// is not in the source: NULL); a planned run already here whose plan did not come along in an
+// earlier merge gets it now.
+void LinkPlannedRuns(SQLite::Database& db, const IdMap& runs, const IdMap& plans, const std::set<long long>& added,
+                     const std::string& source_path) {
+  SQLite::Statement q(db, "SELECT id, planned_from_run, plan_id FROM src.runs WHERE planned_from_run IS NOT NULL");
+  while (q.executeStep()) {
+    const long long id = q.getColumn(0).getInt64();
+    const auto measured = Mapped(runs, q.getColumn(1));
+    const auto plan = Mapped(plans, q.getColumn(2));
+    if (!measured)
+      throw InputError(fmt::format("{}: run {} is planned from run {}, which it does not hold", source_path, id,
+                                   q.getColumn(1).getInt64()));
+    if (added.count(id))
+      db.exec(fmt::format("UPDATE main.runs SET planned_from_run = {}, plan_id = {} WHERE id = {}", *measured,
+                          SqlOr(plan), runs.at(id)));
+    else if (plan)
+      db.exec(fmt::format("UPDATE main.runs SET plan_id = {} WHERE id = {} AND plan_id IS NULL", *plan, runs.at(id)));
   }
 }
 
@@ -295,11 +362,13 @@ MergeCounts Database::MergeFrom(const std::string& source_file, const std::strin
         ++n.runs_present;
         continue;
       }
-      runs[id] = CopyRun(copy, id, runs);
+      runs[id] = CopyRun(copy, id);
       added.push_back(id);
       ++n.runs_added;
     }
     CopyAlignments(db, added, runs);
+    const IdMap plans = MergePlans(db, runs, source_path, n);
+    LinkPlannedRuns(db, runs, plans, {added.begin(), added.end()}, source_path);
     tx.Commit();
   } catch (const SQLite::Exception& e) {
     throw StorageError(fmt::format("{}: merging {}: {} (SQLite extended code {})", path_, source_path, e.getErrorStr(),

@@ -48,7 +48,7 @@ long long Database::StorePlan(const StoredPlan& plan) {
 std::optional<StoredPlan> Database::LoadLatestPlan(long long run_id) const {
   return Guarded(path_, fmt::format("reading the plan of run {}", run_id), [&]() -> std::optional<StoredPlan> {
     SQLite::Statement q(*db_, R"(SELECT id, created_at, tool_version, from_m, to_m, objective, feasible, inputs_json,
-        summary_json FROM plans WHERE run_id = ? ORDER BY id DESC LIMIT 1)");
+        summary_json FROM plans WHERE run_id = ? ORDER BY created_at DESC, id DESC LIMIT 1)");
     q.bind(1, static_cast<int64_t>(run_id));
     if (!q.executeStep()) return std::nullopt;
     StoredPlan p;

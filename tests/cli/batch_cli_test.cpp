@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <SQLiteCpp/SQLiteCpp.h>
+#include <fmt/format.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -17,6 +18,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include "trackwave/app/lock.hpp"
 #include "trackwave/io/file_bytes.hpp"
@@ -345,6 +347,46 @@ TEST_F(BatchCli, MergeCombinesPerLineDatabasesOnce) {
   std::string holder;
   auto lock = trackwave::app::BatchLock::TryAcquire(n, &holder);
   EXPECT_EQ(Run("merge --into " + n + " " + a), 3);
+}
+
+// A field database's plan and planned run merged into one with other runs and plans: merge
+// says how many plans it added on a line of its own (a source without plans prints as before),
+// the planned run points at the merged plan, report and findings read them; merging again adds
+// nothing.
+TEST_F(BatchCli, MergeCarriesPlansAndSaysSo) {
+  const std::string f = (dir_ / "f.db").string(), n = (dir_ / "n.db").string(), b = (dir_ / "b.db").string();
+  const std::string tables = " --thresholds sample_data/thresholds_paper_table3.csv";
+  Track("a.csv", 4.4, 10000);
+  Track("b.csv", 2.0, 20000);
+  Track("c.csv", 1.0, 30000);
+  ASSERT_EQ(Run("ingest " + (dir_ / "inbox" / "c.csv").string() + " --db " + b), 0) << Err();
+  for (const auto& [db, csv, from] : {std::tuple{f, "a.csv", 10200}, std::tuple{n, "b.csv", 20200}}) {
+    ASSERT_EQ(Run("ingest " + (dir_ / "inbox" / csv).string() + " --db " + db), 0) << Err();
+    ASSERT_EQ(Run(fmt::format("plan --db {} --run 1 --from {} --to {}{} --as-run", db, from, from + 200, tables)), 0)
+        << Err();
+    ASSERT_EQ(Run("analyze --db " + db + " --all" + tables), 0) << Err();
+  }
+  ASSERT_EQ(Run("merge --into " + n + " " + f + " " + b), 0) << Err();
+  EXPECT_EQ(Out(), f + ": 2 runs added, 0 already present; 0 threshold and 0 limit tables added; 0 response scorings added\n" +
+                       f + ": 1 plans added, 0 already present\n" + b +
+                       ": 1 runs added, 0 already present; 0 threshold and 0 limit tables added; 0 response scorings added\n");
+  EXPECT_EQ(Err(), "");  // no "table plans not merged"
+  // n.db: its own run 1, plan 1 and planned run 2; f.db's run 3, plan 2 and planned run 4.
+  ASSERT_EQ(Run("runs --db " + n + " --format json"), 0) << Err();
+  const auto runs = nlohmann::json::parse(Out());
+  EXPECT_EQ(runs["runs"][3]["planned_from_run"], 3) << runs.dump();
+  EXPECT_EQ(runs["runs"][3]["plan_id"], 2) << runs.dump();
+  ASSERT_EQ(Run("report --db " + n + " --run 3 --out " + (dir_ / "r.html").string()), 0) << Err();
+  EXPECT_NE(Slurp(dir_ / "r.html").find("<h2>Adjustment plan 2</h2>"), std::string::npos);
+  ASSERT_EQ(Run("findings --db " + n + " --run 4"), 0) << Err();
+  EXPECT_NE(Out().find("PLANNED from run 3"), std::string::npos) << Out();
+  ASSERT_EQ(Run("merge --into " + n + " " + f + " --format json"), 0) << Err();
+  const auto again = nlohmann::json::parse(Out());
+  EXPECT_EQ(again["sources"][0]["plans_added"], 0);
+  EXPECT_EQ(again["sources"][0]["plans_present"], 1);
+  ASSERT_EQ(Run("merge --into " + n + " " + f), 0) << Err();
+  EXPECT_EQ(Out(), f + ": 0 runs added, 2 already present; 0 threshold and 0 limit tables added; 0 response scorings added\n" +
+                       f + ": 0 plans added, 1 already present\n");
 }
 
 }  // namespace

@@ -57,7 +57,8 @@ struct RunSummary {
   /// "100m 1204y", core/mileage.hpp); empty otherwise. From the run's metadata.
   std::string chainage_format;
   /// A planned run (db/027): the measured run it was derived from and the plan applied (0 for
-  /// a measured run, and plan_id 0 too when the plan did not come along in a merge).
+  /// a measured run, and plan_id 0 too when the plan did not come along: merged by a trackwave
+  /// whose merge did not carry plans).
   long long planned_from_run = 0, plan_id = 0;
   bool Planned() const { return planned_from_run > 0; }
 };
@@ -127,6 +128,8 @@ struct MergeCounts {
   long long threshold_tables_added = 0;
   long long limit_tables_added = 0;
   long long response_scorings_added = 0;  ///< with the runs added: their analyses' response scorings
+  long long plans_added = 0;    ///< adjustment plans (db/026) of the source's runs, with their rows
+  long long plans_present = 0;  ///< the same plan of the same run already here: not copied again
   std::vector<std::string> tables_not_merged;  ///< tables of the source this build cannot place
 };
 
@@ -366,7 +369,8 @@ class Database {
   // Adjustment plans (src/store/plan.cpp).
   /// Stores the plan and its rows in one transaction; returns its id.
   long long StorePlan(const StoredPlan& plan);
-  /// The run's newest plan, with its rows.
+  /// The run's newest plan (the latest created_at; of equal ones the last stored), with its rows:
+  /// the same whichever order merges brought the plans in.
   std::optional<StoredPlan> LoadLatestPlan(long long run_id) const;
 
   // Alignment (src/store/alignment.cpp).

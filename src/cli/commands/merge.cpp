@@ -88,13 +88,16 @@ int RunMerge(const std::vector<std::string>& args, Context& ctx) {
     report.push_back({{"source", source}, {"runs_added", n.runs_added}, {"runs_present", n.runs_present},
                       {"threshold_tables_added", n.threshold_tables_added},
                       {"limit_tables_added", n.limit_tables_added},
-                      {"response_scorings_added", n.response_scorings_added},
-                      {"tables_not_merged", n.tables_not_merged}});
+                      {"response_scorings_added", n.response_scorings_added}, {"plans_added", n.plans_added},
+                      {"plans_present", n.plans_present}, {"tables_not_merged", n.tables_not_merged}});
     if (o.format == present::Format::kTable)
       ctx.out << fmt::format("{}: {} runs added, {} already present; {} threshold and {} limit tables added; {} "
                              "response scorings added\n",
                              source, n.runs_added, n.runs_present, n.threshold_tables_added, n.limit_tables_added,
                              n.response_scorings_added);
+    // A line of its own, for a source with plans (the line above stays as it was).
+    if (o.format == present::Format::kTable && n.plans_added + n.plans_present > 0)
+      ctx.out << fmt::format("{}: {} plans added, {} already present\n", source, n.plans_added, n.plans_present);
     for (const auto& t : n.tables_not_merged)
       ctx.err << fmt::format("trackwave: warning: {}: table {} not merged (this trackwave cannot place its rows)\n",
                              source, t);
