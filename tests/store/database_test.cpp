@@ -197,7 +197,7 @@ TEST(Database, NotADatabaseIsAStorageErrorNamingTheFile) {
       Database db(path.string(), mode);
       ADD_FAILURE() << "opened";
     } catch (const StorageError& e) {
-      EXPECT_NE(std::string(e.what()).find(path.string() + ": cannot open database: file is not a database"),
+      EXPECT_NE(std::string(e.what()).find(path.string() + ": not a trackwave database: it is not an SQLite file"),
                 std::string::npos) << e.what();
     }
   }
