@@ -325,8 +325,11 @@ int Run(int argc, char** argv) {
       const double x = kStart + (xr - kStart - kAhead) / kStretch;
       auto m = [&](double v) { return MToMm(v + 0.1e-3 * noise.Next()); };
       const double a = at(l, x), b = at(r, x), al = at(al_l, x), ar = at(al_r, x);
-      f << fmt::format("{:.2f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.1f}\n", xr, m(a), m(b), m(al), m(ar),
-                       MToMm(al - ar), MToMm(a - b), at(speed, x));
+      // The noise drawn in a fixed order (right rail's alignment first, as the bundled files
+      // have it): the order in which a call's arguments are evaluated differs between compilers.
+      const double noisy_ar = m(ar), noisy_al = m(al), noisy_b = m(b), noisy_a = m(a);
+      f << fmt::format("{:.2f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.1f}\n", xr, noisy_a, noisy_b, noisy_al,
+                       noisy_ar, MToMm(al - ar), MToMm(a - b), at(speed, x));
     }
   }
   // 4. Line A's chainage -> coordinates file (a generated alignment, not a real line): from

@@ -326,10 +326,6 @@ std::string Fitting(const std::string& plane, double adjustment_m) {
   return fmt::format("{} {:+g} mm", plane == "vertical" ? "shim" : "block", std::round(adjustment_m * 1e6) / 1e3);
 }
 
-std::string PlannedRunSource(long long plan_id, long long run_id) {
-  return fmt::format("planned: plan {} of run {}", plan_id, run_id);
-}
-
 namespace {
 
 // The plan and, asked for, its planned run: one transaction.
@@ -341,7 +337,7 @@ void StorePlanAndRun(store::Database& db, const PlanRequest& req, const store::S
     const auto source = db.GetRun(req.run_id);
     const auto resolvable = scoring::RunResolvableRange(record);
     store::RunProvenance p;
-    p.source_file = PlannedRunSource(out.plan_id, req.run_id);
+    p.source_file = store::PlannedRunSource(out.plan_id, req.run_id);
     p.source_sha256 = io::Sha256Hex(fmt::format("{}\n{}\n{}", p.source_file, source->source_sha256, sp.summary_json));
     p.profile = source->profile;
     p.config_json = nlohmann::json{{"planned_from_run", req.run_id}, {"plan_id", out.plan_id}}.dump();

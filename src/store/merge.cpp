@@ -295,6 +295,22 @@ IdMap MergePlans(SQLite::Database& db, const IdMap& runs, const std::string& sou
   return out;
 }
 
+// A copied planned run's texts name the source's ids ("planned: plan P of run R" in source_file
+// and in its measurement system, both ids in config_json): renamed from `from` to `to`, the
+// ids here. Its source_sha256 stays: it is the run's identity, the same in every database.
+void RenamePlannedRun(SQLite::Database& db, long long run, const std::string& from, const std::string& to) {
+  SQLite::Statement u(db, R"(UPDATE main.runs SET source_file = replace(source_file, :from, :to),
+      metadata_json = replace(metadata_json, :from, :to),
+      config_json = CASE WHEN json_valid(config_json)
+          THEN json_set(config_json, '$.planned_from_run', planned_from_run, '$.plan_id', plan_id)
+          ELSE config_json END
+      WHERE id = :run)");
+  u.bind(":from", from);
+  u.bind(":to", to);
+  u.bind(":run", static_cast<int64_t>(run));
+  u.exec();
+}
+
 // A planned run (db/027) refers to its measured run and its plan, which may come later in the
 // source: marked once every run and plan has its id here. A copied run gets both (a plan that
 // is not in the source: NULL); a planned run already here whose plan did not come along in an
@@ -309,10 +325,13 @@ void LinkPlannedRuns(SQLite::Database& db, const IdMap& runs, const IdMap& plans
     if (!measured)
       throw InputError(fmt::format("{}: run {} is planned from run {}, which it does not hold", source_path, id,
                                    q.getColumn(1).getInt64()));
-    if (added.count(id))
+    if (added.count(id)) {
       db.exec(fmt::format("UPDATE main.runs SET planned_from_run = {}, plan_id = {} WHERE id = {}", *measured,
                           SqlOr(plan), runs.at(id)));
-    else if (plan)
+      if (plan)
+        RenamePlannedRun(db, runs.at(id), PlannedRunSource(q.getColumn(2).getInt64(), q.getColumn(1).getInt64()),
+                         PlannedRunSource(*plan, *measured));
+    } else if (plan)
       db.exec(fmt::format("UPDATE main.runs SET plan_id = {} WHERE id = {} AND plan_id IS NULL", *plan, runs.at(id)));
   }
 }

@@ -12,6 +12,10 @@ namespace trackwave::store {
 
 std::string UtcNowIso8601();
 
+std::string PlannedRunSource(long long plan_id, long long run_id) {
+  return fmt::format("planned: plan {} of run {}", plan_id, run_id);
+}
+
 long long Database::StorePlan(const StoredPlan& plan) {
   try {
     Savepoint tx(*db_);

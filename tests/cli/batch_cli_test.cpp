@@ -380,6 +380,20 @@ TEST_F(BatchCli, MergeCarriesPlansAndSaysSo) {
   EXPECT_NE(Slurp(dir_ / "r.html").find("<h2>Adjustment plan 2</h2>"), std::string::npos);
   ASSERT_EQ(Run("findings --db " + n + " --run 4"), 0) << Err();
   EXPECT_NE(Out().find("PLANNED from run 3"), std::string::npos) << Out();
+  // Its texts name the ids here, as a plan made here would: plan 2 of run 3, not f.db's 1 and 1.
+  EXPECT_NE(Out().find("planned: plan 2 of run 3"), std::string::npos) << Out();
+  EXPECT_EQ(Out().find("plan 1 of run 1"), std::string::npos) << Out();
+  EXPECT_EQ(runs["runs"][3]["source_file"], "planned: plan 2 of run 3") << runs.dump();
+  {
+    SQLite::Database merged(n);
+    const auto config = nlohmann::json::parse(merged.execAndGet("SELECT config_json FROM runs WHERE id = 4").getString());
+    EXPECT_EQ(config.at("planned_from_run"), 3) << config.dump();
+    EXPECT_EQ(config.at("plan_id"), 2) << config.dump();
+    const auto metadata = nlohmann::json::parse(merged.execAndGet("SELECT metadata_json FROM runs WHERE id = 4").getString());
+    EXPECT_EQ(metadata.at("measurement_system").get<std::string>().rfind(
+                  "PLANNED geometry, not a measurement (planned: plan 2 of run 3)", 0),
+              0u) << metadata.dump();
+  }
   ASSERT_EQ(Run("merge --into " + n + " " + f + " --format json"), 0) << Err();
   const auto again = nlohmann::json::parse(Out());
   EXPECT_EQ(again["sources"][0]["plans_added"], 0);

@@ -98,8 +98,6 @@ PlanOutcome MakePlan(store::Database& db, const PlanRequest& request);
 /// and the run's newest plan with the record before and after it (in.plan).
 void AddPlanToReport(const store::Database& db, const store::RunSummary& run, report::ReportInput& in);
 
-/// The source_file of the planned run of plan `plan_id` of run `run_id`: "planned: plan 2 of run 1".
-std::string PlannedRunSource(long long plan_id, long long run_id);
 
 /// The kind of fitting for an adjustment: "shim +3 mm" (vertical), "block -2 mm" (lateral).
 std::string Fitting(const std::string& plane, double adjustment_m);

@@ -22,6 +22,10 @@ class Statement;
 
 namespace trackwave::store {
 
+/// The source_file of a planned run (db/027), "planned: plan P of run R": its plan and measured
+/// run. Its metadata's measurement_system quotes it too; merge rewrites both under the new ids.
+std::string PlannedRunSource(long long plan_id, long long run_id);
+
 /// Where a run came from.
 struct RunProvenance {
   std::string source_file;
