@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "trackwave/core/numbers.hpp"
 #include "trackwave/core/units.hpp"
 #include "trackwave/dsp/generator.hpp"
 #include "trackwave/dsp/spectra.hpp"
@@ -205,16 +206,10 @@ constexpr const char* kUsage =
 
 // The record length of `--plain` [m], or a message naming the value and what was expected.
 double ParseLength(const std::string& text) {
-  std::size_t used = 0;
-  double length = 0;
-  try {
-    length = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || !(length >= 1 && length <= 1e7))
+  const auto length = trackwave::ParseReal(text);
+  if (!length || !(*length >= 1 && *length <= 1e7))
     throw std::invalid_argument(fmt::format("LENGTH_M = \"{}\": expected a length in metres from 1 to 1e7", text));
-  return length;
+  return *length;
 }
 
 int Run(int argc, char** argv) {
